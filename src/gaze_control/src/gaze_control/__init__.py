@@ -1,0 +1,1 @@
+"""Head look-at action server and the eyes-and-head gaze manager."""

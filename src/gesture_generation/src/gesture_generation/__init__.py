@@ -1,0 +1,1 @@
+"""ARI's gesture library and the gesture action server (iconic gestures; co-speech gestures later)."""

@@ -1,0 +1,1 @@
+"""Reinforcement-learning navigation controller (an alternative to the social MPC)."""

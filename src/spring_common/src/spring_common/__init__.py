@@ -1,0 +1,1 @@
+"""Shared Python library of the workspace: robot model from the robot description, validated configuration, ROS4HRI people listener, test helpers."""

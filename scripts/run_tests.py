@@ -1,0 +1,138 @@
+#!/usr/bin/env python3
+"""Runs every test of the workspace and prints one closing line `N passed, N failed`.
+
+Three kinds, in this order:
+  1. pytest over the ROS-free cores (src/*/test/unit);
+  2. rostest for every src/<pkg>/test/ros/*.test (each starts its own master on a free port);
+  3. pytest over the full-stack tests in tests/ (their conftest starts a roscore and launch files).
+Results (JUnit XML) go to test_results/. Exit status 0 only when everything passed.
+
+Usage: scripts/run_tests.py [FILTER ...]   (a FILTER is a substring of the test file's path)
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "test_results"
+ROSTEST_TIMEOUT_S = 420
+
+
+@dataclass
+class Tally:
+    passed: int = 0
+    failed: int = 0
+    skipped: int = 0
+    failures: list[str] = field(default_factory=list)
+
+    def add_junit(self, path: Path, label: str) -> int:
+        """Adds the test cases of a JUnit XML file; returns how many it held."""
+        try:
+            root = ET.parse(path).getroot()
+        except (ET.ParseError, OSError) as err:
+            self.fail(f"{label}: unreadable results {path.name}: {err}")
+            return 0
+        cases = list(root.iter("testcase"))
+        for case in cases:
+            name = f"{label}::{case.get('classname', '')}.{case.get('name', '')}"
+            if case.find("failure") is not None or case.find("error") is not None:
+                self.fail(name)
+            elif case.find("skipped") is not None:
+                self.skipped += 1
+            else:
+                self.passed += 1
+        return len(cases)
+
+    def fail(self, name: str) -> None:
+        self.failed += 1
+        self.failures.append(name)
+
+
+def selected(paths: list[Path], filters: list[str]) -> list[Path]:
+    if not filters:
+        return paths
+    return [p for p in paths if any(f in str(p.relative_to(ROOT)) for f in filters)]
+
+
+def run_pytest(paths: list[Path], xml: Path, tally: Tally, label: str) -> None:
+    if not paths:
+        return
+    print(f"\n=== pytest: {label} ({len(paths)} paths)", flush=True)
+    xml.parent.mkdir(parents=True, exist_ok=True)
+    cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+           f"--junitxml={xml}", "-o", "junit_family=xunit1", *map(str, paths)]
+    failed_before = tally.failed
+    rc = subprocess.call(cmd, cwd=ROOT)
+    if xml.exists():
+        tally.add_junit(xml, label)
+    if rc not in (0, 5) and tally.failed == failed_before:
+        tally.fail(f"{label}: pytest exited {rc} (see its output above)")
+
+
+def run_rostest(test_file: Path, tally: Tally) -> None:
+    package = test_file.parents[2].name
+    out_dir = RESULTS / "rostest" / package / test_file.stem
+    shutil.rmtree(out_dir, ignore_errors=True)
+    out_dir.mkdir(parents=True)
+    label = f"{package}/{test_file.name}"
+    print(f"\n=== rostest {label}", flush=True)
+    start = time.monotonic()
+    cmd = ["rostest", "--results-base-dir", str(out_dir), package, test_file.name]
+    try:
+        rc = subprocess.call(cmd, cwd=ROOT, timeout=ROSTEST_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        rc = None
+    failed_before = tally.failed
+    counted = 0
+    for xml in sorted(out_dir.rglob("rosunit-*.xml")):
+        counted += tally.add_junit(xml, label)
+    print(f"--- {label}: exit {rc}, {counted} test cases, {time.monotonic() - start:.0f} s", flush=True)
+    if rc is None:
+        tally.fail(f"{label}: timed out after {ROSTEST_TIMEOUT_S} s")
+    elif rc != 0 and counted == 0:
+        tally.fail(f"{label}: rostest exited {rc} without results (a test node did not start?)")
+    elif rc != 0 and tally.failed == failed_before:
+        tally.fail(f"{label}: rostest exited {rc} (see {out_dir.relative_to(ROOT)})")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("filters", nargs="*", help="substrings of test file paths to run")
+    args = parser.parse_args()
+    os.environ.setdefault("ROS_HOME", str(ROOT / ".ros"))
+    os.environ.setdefault("ROS_IP", "127.0.0.1")
+    RESULTS.mkdir(exist_ok=True)
+    started = time.monotonic()
+    tally = Tally()
+
+    unit = selected(sorted(ROOT.glob("src/*/test/unit/test_*.py")), args.filters)
+    run_pytest(unit, RESULTS / "pytest-unit.xml", tally, "unit")
+    for test_file in selected(sorted(ROOT.glob("src/*/test/ros/*.test")), args.filters):
+        run_rostest(test_file, tally)
+    stack = selected(sorted(ROOT.glob("tests/test_*.py")), args.filters)
+    run_pytest(stack, RESULTS / "pytest-stack.xml", tally, "stack")
+
+    print(f"\n=== {time.monotonic() - started:.0f} s in all; results in {RESULTS.relative_to(ROOT)}/")
+    for name in tally.failures:
+        print(f"FAILED {name}")
+    if tally.passed + tally.failed == 0:
+        print("no test matched", args.filters)
+        return 1
+    closing = f"{tally.passed} passed, {tally.failed} failed"
+    if tally.skipped:
+        closing += f", {tally.skipped} skipped"
+    print(closing)
+    return 0 if tally.failed == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,13 @@
+<!-- The full SPRING non-verbal behaviour stack on the fake ARI.
+     roslaunch spring_bringup stack.launch world:=waiting_room
+     Each behaviour package adds one include line below. -->
+<launch>
+  <arg name="world" default="waiting_room" doc="world file name in spring_bringup/worlds (without .yaml)"/>
+
+  <!-- the robot and its perception -->
+  <include file="$(find spring_bringup)/launch/fake_ari.launch">
+    <arg name="world" value="$(arg world)"/>
+  </include>
+
+  <!-- behaviour generation and management -->
+</launch>

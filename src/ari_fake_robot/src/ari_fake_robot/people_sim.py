@@ -1,0 +1,458 @@
+"""Simulated people of a world: standing, sitting, walking, gathering in groups (ROS-free).
+
+`PeopleSimulation(world, params, rng)` holds every person of a `spring_common.world.World` in
+numpy arrays and advances them with `step(t_s, dt_s, robot_xy, robot_radius_m)`:
+
+- static people stand or sit at their pose;
+- walkers follow their waypoints (`waypoints` motion), their goal (`social_force` motion) or the
+  goal of a `walk_to` event, by the social force model (Helbing & Molnar 1995):
+      dv/dt = (v0 e - v) / tau + sum_j f_ij + f_obstacle + f_robot,
+      f_ij = A exp((r_i + r_j - d_ij) / B) w(phi) n_ij,  w = lambda + (1 - lambda)(1 + cos phi)/2,
+  with the obstacle term from the distance field of the world's walls and furniture;
+- group members walk to their slot on a circle around the group centre (an F-formation: one
+  o-space, everyone facing the centre) and turn to face it;
+- timeline events (arrive, leave, say, walk_to, join_group, look_at_robot) apply at their time.
+
+The same arrays serve a reinforcement-learning simulator: one step is a few vectorised numpy
+operations over all people (O(N^2) pairs, N ~ 10-50).
+
+Example:
+    sim = PeopleSimulation(world, PeopleSimParams(), np.random.default_rng(0))
+    for k in range(100):
+        sim.step(0.1 * (k + 1), 0.1, robot_xy=(0.0, 0.0), robot_radius_m=0.3)
+    xy, radii = sim.positions_and_radii()
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.ndimage import distance_transform_edt
+from spring_common.people import Posture, wrap_angle
+
+from ari_fake_robot.people_params import PeopleSimParams
+
+STATIC, WALK, GATHER = 0, 1, 2
+EVENT_TYPES = ("arrive", "leave", "say", "walk_to", "join_group", "look_at_robot")
+
+
+@dataclass(frozen=True)
+class PersonState:
+    """Ground truth of one present person (map frame, SI units)."""
+
+    id: str
+    x: float
+    y: float
+    yaw: float
+    vx: float
+    vy: float
+    posture: Posture
+    group_id: str | None
+    speaking: bool
+
+
+@dataclass(frozen=True)
+class Utterance:
+    """A scripted `say` event that has happened."""
+
+    person_id: str
+    text: str
+    t_s: float
+
+
+class ObstacleField:
+    """Distance (m) to the nearest wall/furniture cell and its outward direction, on a grid."""
+
+    def __init__(self, data: np.ndarray, origin_x: float, origin_y: float, res_m: float) -> None:
+        occupied = np.asarray(data) > 50
+        self.origin = np.array([origin_x, origin_y])
+        self.res = res_m
+        if occupied.any():
+            dist = distance_transform_edt(~occupied) * res_m
+        else:
+            dist = np.full(occupied.shape, np.inf)
+        self.dist = dist
+        finite = np.where(np.isfinite(dist), dist, 0.0)
+        gy, gx = np.gradient(finite, res_m)
+        self.grad = np.stack([gx, gy], axis=-1)
+
+    @classmethod
+    def from_world(cls, world: Any, res_m: float) -> ObstacleField:
+        grid = world.occupancy(res_m)
+        return cls(grid.data, grid.origin_x, grid.origin_y, grid.resolution_m)
+
+    def query(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(distances (N,), unit directions away from the obstacle (N, 2)) at points (N, 2)."""
+        h, w = self.dist.shape
+        ij = np.floor((xy - self.origin) / self.res).astype(int)
+        col = np.clip(ij[:, 0], 0, w - 1)
+        row = np.clip(ij[:, 1], 0, h - 1)
+        d = self.dist[row, col]
+        g = self.grad[row, col]
+        n = np.linalg.norm(g, axis=1, keepdims=True)
+        return d, np.divide(g, n, out=np.zeros_like(g), where=n > 1e-9)
+
+
+class PeopleSimulation:
+    """All people of a world; see the module docstring.
+
+    Args:
+        world: a spring_common.world.World (people, groups, events, occupancy()).
+        params: PeopleSimParams.
+        rng: numpy Generator (kept for stochastic extensions; the model itself is deterministic).
+    """
+
+    def __init__(self, world: Any, params: PeopleSimParams | None = None,
+                 rng: np.random.Generator | None = None) -> None:
+        self.params = params or PeopleSimParams()
+        self.rng = rng if rng is not None else np.random.default_rng()
+        specs = list(world.people)
+        self.ids: list[str] = [s.id for s in specs]
+        self._index = {pid: i for i, pid in enumerate(self.ids)}
+        n = len(specs)
+        self._specs = specs
+        self.pos = np.zeros((n, 2))
+        self.vel = np.zeros((n, 2))
+        self.yaw = np.zeros(n)
+        self.yaw_target = np.zeros(n)
+        self.present = np.zeros(n, dtype=bool)
+        self.mode = np.zeros(n, dtype=int)
+        self.goal = np.zeros((n, 2))
+        self.speed = np.full(n, self.params.default_speed_mps)
+        self.avoid = np.ones(n, dtype=bool)
+        self.radius = np.full(n, self.params.person_radius_m)
+        self.posture = np.full(n, int(Posture.STANDING))
+        self.group = np.full(n, -1)
+        self.speaking_until = np.full(n, -math.inf)
+        self.look_until = np.full(n, -math.inf)
+        self._routes: list[list[np.ndarray]] = [[] for _ in range(n)]
+        self._route_idx = np.zeros(n, dtype=int)
+        self._route_loop = np.zeros(n, dtype=bool)
+        self.t_s = 0.0
+        self._speech: list[Utterance] = []
+        self._robot_xy: np.ndarray | None = None
+        for i, s in enumerate(specs):
+            self._reset_person(i)
+            self.present[i] = bool(getattr(s, "present", True))
+        # groups: id -> centre and member indices; slots per member index
+        self.group_ids: list[str] = [g.id for g in getattr(world, "groups", [])]
+        self._group_members: list[list[int]] = [[] for _ in self.group_ids]
+        self._group_centre = np.zeros((len(self.group_ids), 2))
+        self._group_has_centre = np.zeros(len(self.group_ids), dtype=bool)
+        self._slot = np.zeros((n, 2))
+        for gi, g in enumerate(getattr(world, "groups", [])):
+            for m in g.members:
+                self._join(self._person_index(m, f"groups[{g.id}]"), gi, assign=False)
+            self._assign_slots(gi)  # centre = mean of the initial members
+        self._events = sorted(getattr(world, "events", []), key=lambda e: e.t)
+        for e in self._events:
+            if e.type not in EVENT_TYPES:
+                raise ValueError(f"event at t={e.t}: type {e.type!r} is not one of {EVENT_TYPES}")
+            self._person_index(e.person, f"event at t={e.t}")
+        self._next_event = 0
+        self.field = ObstacleField.from_world(world, self.params.grid_resolution_m)
+
+    # set-up helpers -------------------------------------------------------------------------
+    def _person_index(self, pid: str, where: str) -> int:
+        if pid not in self._index:
+            raise ValueError(f"{where}: unknown person {pid!r}; known: {self.ids}")
+        return self._index[pid]
+
+    def _reset_person(self, i: int) -> None:
+        """Back to the spec's pose, posture and motion (start, or an `arrive` event)."""
+        s = self._specs[i]
+        x, y, th = (float(v) for v in s.pose)
+        self.pos[i] = (x, y)
+        self.vel[i] = 0.0
+        self.yaw[i] = self.yaw_target[i] = th
+        posture = str(getattr(s, "posture", "standing")).upper()
+        self.posture[i] = int(Posture[posture])
+        m = getattr(s, "motion", None)
+        mtype = getattr(m, "type", "static") if m is not None else "static"
+        speed = getattr(m, "speed_mps", None) or self.params.default_speed_mps
+        if mtype == "waypoints":
+            pts = [np.asarray(p[:2], dtype=float) for p in m.waypoints]
+            self._set_route(i, pts, speed, bool(getattr(m, "loop", False)),
+                            self.params.waypoints_avoid)
+        elif mtype == "social_force":
+            self._set_route(i, [np.asarray(m.goal[:2], dtype=float)], speed, False, True)
+        else:
+            self.mode[i] = STATIC
+
+    def _set_route(self, i: int, pts: list[np.ndarray], speed: float, loop: bool,
+                   avoid: bool) -> None:
+        if not pts:
+            self.mode[i] = STATIC
+            return
+        self._routes[i] = pts
+        self._route_idx[i] = 0
+        self._route_loop[i] = loop
+        self.goal[i] = pts[0]
+        self.speed[i] = speed
+        self.avoid[i] = avoid
+        self.mode[i] = WALK
+        self.posture[i] = int(Posture.STANDING)
+
+    # groups ---------------------------------------------------------------------------------
+    def _leave_group(self, i: int) -> None:
+        gi = self.group[i]
+        if gi >= 0:
+            self._group_members[gi].remove(i)
+            self.group[i] = -1
+            self._assign_slots(gi)
+
+    def _join(self, i: int, gi: int, assign: bool = True) -> None:
+        self._leave_group(i)
+        self.group[i] = gi
+        self._group_members[gi].append(i)
+        if assign:
+            self._assign_slots(gi)
+
+    def _present_members(self, gi: int) -> list[int]:
+        return [m for m in self._group_members[gi] if self.present[m]]
+
+    def _assign_slots(self, gi: int) -> None:
+        """Places present members evenly on a circle around the centre, keeping their order."""
+        members = self._present_members(gi)
+        if not members:
+            self._group_has_centre[gi] = False
+            return
+        if not self._group_has_centre[gi]:
+            if len(members) == 1:
+                i = members[0]
+                fwd = np.array([math.cos(self.yaw[i]), math.sin(self.yaw[i])])
+                self._group_centre[gi] = self.pos[i] + self.params.group_min_radius_m * fwd
+            else:
+                self._group_centre[gi] = self.pos[members].mean(axis=0)
+            self._group_has_centre[gi] = True
+        c = self._group_centre[gi]
+        n = len(members)
+        radius = max(self.params.group_min_radius_m, self.params.group_spacing_m * n / (2 * math.pi))
+        rel = self.pos[members] - c
+        ang = np.arctan2(rel[:, 1], rel[:, 0])
+        order = np.argsort(ang)
+        step = 2 * math.pi / n
+        # rotation of the even spacing that moves the members least (circular mean of offsets)
+        offs = ang[order] - step * np.arange(n)
+        theta0 = math.atan2(np.sin(offs).sum(), np.cos(offs).sum())
+        for k, j in enumerate(order):
+            i = members[j]
+            a = theta0 + step * k
+            self._slot[i] = c + radius * np.array([math.cos(a), math.sin(a)])
+            if self.posture[i] == Posture.STANDING:
+                self.mode[i] = GATHER
+                self.goal[i] = self._slot[i]
+                self.speed[i] = self.params.group_speed_mps
+                self.avoid[i] = True
+
+    # events ---------------------------------------------------------------------------------
+    def _apply_event(self, e: Any) -> None:
+        i = self._index[e.person]
+        p = self.params
+        if e.type == "arrive":
+            self._reset_person(i)
+            self.present[i] = True
+            if self.group[i] >= 0:
+                self._assign_slots(self.group[i])
+        elif e.type == "leave":
+            self.present[i] = False
+            self.speaking_until[i] = -math.inf
+            self._leave_group(i)
+        elif not self.present[i]:
+            return  # absent people neither speak nor walk
+        elif e.type == "say":
+            text = str(e.text)
+            self._speech.append(Utterance(e.person, text, float(e.t)))
+            duration = max(p.speech_min_s, p.speech_s_per_char * len(text))
+            self.speaking_until[i] = float(e.t) + duration
+        elif e.type == "walk_to":
+            self._leave_group(i)
+            speed = getattr(e, "speed_mps", None) or p.default_speed_mps
+            self._set_route(i, [np.asarray(e.goal[:2], dtype=float)], speed, False, True)
+        elif e.type == "join_group":
+            gid = e.group
+            if gid not in self.group_ids:  # a group that only exists on the timeline
+                self.group_ids.append(gid)
+                self._group_members.append([])
+                self._group_centre = np.vstack([self._group_centre, np.zeros((1, 2))])
+                self._group_has_centre = np.append(self._group_has_centre, False)
+            self.posture[i] = int(Posture.STANDING)
+            self._join(i, self.group_ids.index(gid))
+        elif e.type == "look_at_robot":
+            self.look_until[i] = float(e.t) + float(getattr(e, "duration_s", None) or 3.0)
+
+    # the step -------------------------------------------------------------------------------
+    def step(self, t_s: float, dt_s: float, robot_xy: Sequence[float] | None = None,
+             robot_radius_m: float = 0.0) -> None:
+        """Applies the events due by `t_s`, then advances everyone by `dt_s` seconds."""
+        if not (math.isfinite(t_s) and math.isfinite(dt_s) and dt_s >= 0.0):
+            raise ValueError(f"step: t_s={t_s!r}, dt_s={dt_s!r} must be finite, dt_s >= 0")
+        self.t_s = float(t_s)
+        while self._next_event < len(self._events) and self._events[self._next_event].t <= t_s:
+            self._apply_event(self._events[self._next_event])
+            self._next_event += 1
+        robot = None
+        if robot_xy is not None:
+            robot = np.asarray(robot_xy[:2], dtype=float)
+            if not np.all(np.isfinite(robot)):
+                robot = None  # no valid robot position: no robot force this step
+        self._robot_xy = robot
+        if dt_s > 0.0:
+            self._integrate(dt_s, robot, float(robot_radius_m))
+        self._update_yaw(dt_s, robot)
+
+    def _integrate(self, dt: float, robot: np.ndarray | None, robot_r: float) -> None:
+        p = self.params
+        idx = np.flatnonzero(self.present)
+        if idx.size == 0:
+            return
+        pos, vel, rad = self.pos[idx], self.vel[idx], self.radius[idx]
+        moving = (self.mode[idx] != STATIC) & (self.posture[idx] == Posture.STANDING)
+        if not moving.any():
+            self.vel[idx] = 0.0
+            return
+        to_goal = self.goal[idx] - pos
+        dist = np.linalg.norm(to_goal, axis=1)
+        e = np.divide(to_goal, dist[:, None], out=np.zeros_like(to_goal), where=dist[:, None] > 1e-9)
+        last_leg = np.array([self.mode[i] == GATHER or self._is_last_leg(i) for i in idx])
+        v0 = self.speed[idx] * np.where(last_leg, np.clip(dist / p.slowdown_radius_m, 0, 1), 1.0)
+        force = (e * v0[:, None] - vel) / p.relaxation_time_s
+        # person-person repulsion, anisotropic
+        diff = pos[:, None, :] - pos[None, :, :]
+        d = np.linalg.norm(diff, axis=2)
+        np.fill_diagonal(d, np.inf)
+        n_ij = diff / np.where(np.isfinite(d), np.maximum(d, 1e-6), np.inf)[:, :, None]
+        cos_phi = -np.einsum("ijk,ik->ij", n_ij, e)
+        w = p.anisotropy + (1 - p.anisotropy) * (1 + cos_phi) / 2
+        mag = p.person_repulsion_mps2 * np.exp((rad[:, None] + rad[None, :] - d)
+                                               / p.person_repulsion_range_m) * w
+        grp = self.group[idx]
+        same = (grp[:, None] == grp[None, :]) & (grp[:, None] >= 0)
+        mag = np.where(same, mag * p.group_repulsion_scale, mag)
+        mag = np.where(d < p.interaction_range_m, mag, 0.0)
+        force += (mag[:, :, None] * n_ij).sum(axis=1)
+        # whatever is met head-on is passed on the right (breaks symmetric deadlocks)
+        right = np.stack([e[:, 1], -e[:, 0]], axis=1)
+        head_on = (mag * np.clip(cos_phi, 0.0, None)).sum(axis=1)
+        # walls and furniture
+        d_o, n_o = self.field.query(pos)
+        f_o = p.obstacle_repulsion_mps2 * np.exp((rad - d_o) / p.obstacle_repulsion_range_m)
+        f_o = np.where(d_o < p.interaction_range_m, f_o, 0.0)
+        force += f_o[:, None] * n_o
+        head_on = head_on + f_o * np.clip(-(n_o * e).sum(axis=1), 0.0, None)
+        # the robot
+        if robot is not None:
+            rel = pos - robot
+            d_r = np.linalg.norm(rel, axis=1)
+            n_r = rel / np.maximum(d_r, 1e-6)[:, None]
+            f_r = p.robot_repulsion_mps2 * np.exp((rad + robot_r - d_r) / p.robot_repulsion_range_m)
+            f_r = np.where(d_r < p.interaction_range_m, f_r, 0.0)
+            force += f_r[:, None] * n_r
+            head_on = head_on + f_r * np.clip(-(n_r * e).sum(axis=1), 0.0, None)
+        force += p.pass_right_bias * head_on[:, None] * right
+        # scripted walkers that do not avoid: straight at their speed
+        straight = ~self.avoid[idx]
+        new_vel = np.where(straight[:, None], e * v0[:, None], vel + force * dt)
+        vmax = p.max_speed_factor * self.speed[idx]
+        speed = np.linalg.norm(new_vel, axis=1)
+        new_vel *= np.minimum(1.0, vmax / np.maximum(speed, 1e-9))[:, None]
+        new_vel[~moving] = 0.0
+        new_pos = pos + new_vel * dt
+        # hard limits: nobody walks into a wall or into the robot
+        d_new, _ = self.field.query(new_pos)
+        blocked = (d_new < 0.5 * rad) & (d_new < d_o)
+        gap_new = np.linalg.norm(new_pos[:, None, :] - new_pos[None, :, :], axis=2)
+        np.fill_diagonal(gap_new, np.inf)
+        touch = rad[:, None] + rad[None, :]
+        blocked |= ((gap_new < touch) & (gap_new < d)).any(axis=1)
+        if robot is not None:
+            d_rn = np.linalg.norm(new_pos - robot, axis=1)
+            blocked |= (d_rn < rad + robot_r) & (d_rn < np.linalg.norm(pos - robot, axis=1))
+        new_pos[blocked] = pos[blocked]
+        new_vel[blocked] = 0.0
+        self.pos[idx], self.vel[idx] = new_pos, new_vel
+        self._advance_routes(idx[moving])
+
+    def _is_last_leg(self, i: int) -> bool:
+        return not self._route_loop[i] and self._route_idx[i] >= len(self._routes[i]) - 1
+
+    def _advance_routes(self, idx: np.ndarray) -> None:
+        tol = self.params.goal_tolerance_m
+        for i in idx:
+            if np.linalg.norm(self.goal[i] - self.pos[i]) > tol:
+                continue
+            if self.mode[i] == GATHER:
+                continue  # holds its slot (and comes back if pushed away)
+            k = self._route_idx[i] + 1
+            if k >= len(self._routes[i]):
+                if not self._route_loop[i]:
+                    self.mode[i] = STATIC
+                    self.vel[i] = 0.0
+                    continue
+                k = 0
+            self._route_idx[i] = k
+            self.goal[i] = self._routes[i][k]
+
+    def _update_yaw(self, dt: float, robot: np.ndarray | None) -> None:
+        speed = np.linalg.norm(self.vel, axis=1)
+        walking = speed > 0.1
+        target = self.yaw_target.copy()
+        target[walking] = np.arctan2(self.vel[walking, 1], self.vel[walking, 0])
+        for gi in range(len(self.group_ids)):
+            c = self._group_centre[gi]
+            for i in self._present_members(gi):
+                if not walking[i]:
+                    target[i] = math.atan2(c[1] - self.pos[i, 1], c[0] - self.pos[i, 0])
+        if robot is not None:
+            look = self.look_until > self.t_s
+            rel = robot - self.pos[look]
+            target[look] = np.arctan2(rel[:, 1], rel[:, 0])
+        self.yaw_target = target
+        err = wrap_angle(target - self.yaw)
+        max_turn = self.params.turn_rate_rad_s * dt
+        self.yaw = wrap_angle(self.yaw + np.clip(err, -max_turn, max_turn))
+
+    # views ----------------------------------------------------------------------------------
+    def _group_of(self, i: int) -> str | None:
+        return self.group_ids[self.group[i]] if self.group[i] >= 0 else None
+
+    def ground_truth(self) -> list[PersonState]:
+        """Present people, in world order."""
+        return [PersonState(id=self.ids[i], x=float(self.pos[i, 0]), y=float(self.pos[i, 1]),
+                            yaw=float(self.yaw[i]), vx=float(self.vel[i, 0]),
+                            vy=float(self.vel[i, 1]), posture=Posture(int(self.posture[i])),
+                            group_id=self._group_of(i),
+                            speaking=bool(self.speaking_until[i] > self.t_s))
+                for i in np.flatnonzero(self.present)]
+
+    def positions_and_radii(self) -> tuple[np.ndarray, np.ndarray]:
+        """((N, 2) positions, (N,) radii) of the present people, in ground_truth() order."""
+        idx = np.flatnonzero(self.present)
+        return self.pos[idx].copy(), self.radius[idx].copy()
+
+    def groups(self) -> dict[str, list[str]]:
+        """Groups with at least two present members: group id -> member ids."""
+        out = {}
+        for gi, gid in enumerate(self.group_ids):
+            members = self._present_members(gi)
+            if len(members) >= 2:
+                out[gid] = [self.ids[m] for m in members]
+        return out
+
+    def group_centre(self, group_id: str) -> tuple[float, float] | None:
+        """The o-space centre of a group (None if unknown or empty)."""
+        if group_id not in self.group_ids:
+            return None
+        gi = self.group_ids.index(group_id)
+        if not self._group_has_centre[gi]:
+            return None
+        return (float(self._group_centre[gi, 0]), float(self._group_centre[gi, 1]))
+
+    def pop_speech(self) -> list[Utterance]:
+        """Utterances due since the last call."""
+        out, self._speech = self._speech, []
+        return out

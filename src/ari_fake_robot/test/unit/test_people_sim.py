@@ -1,0 +1,220 @@
+"""PeopleSimulation: social force, groups, events (ROS-free)."""
+
+import math
+
+import numpy as np
+import pytest
+from spring_common.people import Posture
+from spring_common.world import World
+
+from ari_fake_robot.people_params import PeopleConfig, PeopleSimParams
+from ari_fake_robot.people_sim import PeopleSimulation
+
+DT = 0.05
+
+
+def make_world(people, groups=(), events=(), obstacles=()):
+    return World.from_dict({
+        "name": "t", "bounds": [-10, -10, 10, 10],
+        "walls": [{"points": [[-10, -10], [10, -10], [10, 10], [-10, 10], [-10, -10]]}],
+        "obstacles": list(obstacles), "robot": {"pose": [-8.0, -8.0, 0.0]},
+        "people": list(people), "groups": list(groups), "events": list(events)})
+
+
+def run(sim, t_end, robot_xy=None, robot_r=0.0, t0=0.0, record=None):
+    """Steps to t_end; `record(sim)` after every step."""
+    steps = int(round((t_end - t0) / DT))
+    for k in range(steps):
+        sim.step(t0 + DT * (k + 1), DT, robot_xy, robot_r)
+        if record is not None:
+            record(sim)
+
+
+def by_id(sim):
+    return {p.id: p for p in sim.ground_truth()}
+
+
+def sim_of(world, **params):
+    return PeopleSimulation(world, PeopleSimParams(**params), np.random.default_rng(0))
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.05, 0.3])
+def test_people_walking_head_on_avoid_each_other_and_arrive(offset):
+    world = make_world([
+        {"id": "a", "pose": [-4, 0.0, 0], "motion": {"type": "social_force", "goal": [4, 0.0]}},
+        {"id": "b", "pose": [4, offset, math.pi],
+         "motion": {"type": "social_force", "goal": [-4, offset]}}])
+    sim = sim_of(world)
+    gaps = []
+    run(sim, 15.0, record=lambda s: gaps.append(np.linalg.norm(s.pos[0] - s.pos[1])))
+    r = sim.params.person_radius_m
+    assert min(gaps) > 2 * r, f"people overlapped: min centre distance {min(gaps):.2f} m"
+    p = by_id(sim)
+    assert math.hypot(p["a"].x - 4, p["a"].y) < 0.3, p["a"]
+    assert math.hypot(p["b"].x + 4, p["b"].y - offset) < 0.3, p["b"]
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.2])
+def test_walker_avoids_the_robot(offset):
+    world = make_world([
+        {"id": "a", "pose": [-4, 0.0, 0], "motion": {"type": "social_force", "goal": [4, 0.0]}}])
+    sim = sim_of(world)
+    robot, robot_r = np.array([0.0, offset]), 0.3
+    gaps = []
+    run(sim, 15.0, robot, robot_r, record=lambda s: gaps.append(np.linalg.norm(s.pos[0] - robot)))
+    assert min(gaps) >= robot_r + sim.params.person_radius_m - 1e-9, min(gaps)
+    assert abs(by_id(sim)["a"].x - 4) < 0.3, "the walker should go around and arrive"
+
+
+def test_walker_goes_around_furniture_never_through_it():
+    desk = {"name": "desk", "polygon": [[-0.5, -1.5], [0.5, -1.5], [0.5, 1.5], [-0.5, 1.5]]}
+    world = make_world([
+        {"id": "a", "pose": [-3, 0.0, 0], "motion": {"type": "social_force", "goal": [3, 0.0]}}],
+        obstacles=[desk])
+    sim = sim_of(world)
+    grid = world.occupancy(0.05)
+    hits = []
+    run(sim, 30.0, record=lambda s: hits.append(grid.is_occupied(*s.pos[0])))
+    assert not any(hits), "the walker entered the desk"
+    assert by_id(sim)["a"].x > 2.5, "the walker should get around the desk"
+
+
+def test_a_group_converges_to_an_f_formation_facing_its_centre():
+    world = make_world(
+        [{"id": "a", "pose": [0, 0, 0]}, {"id": "b", "pose": [2.5, 0.3, 0]},
+         {"id": "c", "pose": [1.0, 2.5, 0]}, {"id": "d", "pose": [1.5, -2.0, 0]}],
+        groups=[{"id": "g", "members": ["a", "b", "c", "d"]}])
+    sim = sim_of(world)
+    run(sim, 20.0)
+    cx, cy = sim.group_centre("g")
+    assert (cx, cy) == pytest.approx((1.25, 0.2))
+    pts = sim.pos
+    radii = np.linalg.norm(pts - (cx, cy), axis=1)
+    assert np.ptp(radii) < 0.2, f"members not on a circle: {radii}"
+    pair = [np.linalg.norm(pts[i] - pts[j]) for i in range(4) for j in range(i + 1, 4)]
+    assert min(pair) > 0.8, f"members too close: {min(pair):.2f} m"
+    for p in sim.ground_truth():
+        facing = math.atan2(cy - p.y, cx - p.x)
+        err = abs((p.yaw - facing + math.pi) % (2 * math.pi) - math.pi)
+        assert err < 0.15, f"{p.id} does not face the centre (error {err:.2f} rad)"
+        assert p.group_id == "g" and math.hypot(p.vx, p.vy) < 0.1
+    assert sim.groups() == {"g": ["a", "b", "c", "d"]}
+
+
+def test_static_and_sitting_people_stay_put():
+    world = make_world([{"id": "s", "pose": [1, 1, 0.3], "posture": "sitting"},
+                        {"id": "t", "pose": [-1, 1, 0.5]}])
+    sim = sim_of(world)
+    run(sim, 3.0, robot_xy=(0.0, 1.0), robot_r=0.3)
+    p = by_id(sim)
+    assert (p["s"].x, p["s"].y, p["s"].yaw) == pytest.approx((1, 1, 0.3))
+    assert (p["t"].x, p["t"].y) == pytest.approx((-1, 1))
+    assert p["s"].posture is Posture.SITTING and p["t"].posture is Posture.STANDING
+
+
+def test_waypoints_straight_at_speed_and_stop_at_the_end():
+    world = make_world([{"id": "w", "pose": [0, 0, 0], "motion": {
+        "type": "waypoints", "waypoints": [[2, 0], [2, 2]], "speed_mps": 0.5}}])
+    sim = sim_of(world, waypoints_avoid=False)
+    run(sim, 2.0)
+    assert by_id(sim)["w"].x == pytest.approx(1.0, abs=0.03)
+    assert by_id(sim)["w"].vx == pytest.approx(0.5, abs=1e-6)
+    run(sim, 15.0, t0=2.0)
+    p = by_id(sim)["w"]
+    assert math.hypot(p.x - 2, p.y - 2) < 0.2 and math.hypot(p.vx, p.vy) == 0.0
+
+
+def test_looping_waypoints_come_back():
+    world = make_world([{"id": "w", "pose": [0, 0, 0], "motion": {
+        "type": "waypoints", "waypoints": [[2, 0], [0, 0]], "speed_mps": 1.0, "loop": True}}])
+    sim = sim_of(world)
+    xs = []
+    run(sim, 12.0, record=lambda s: xs.append(s.pos[0, 0]))
+    turns = np.sum(np.diff(np.sign(np.diff(xs))) != 0)
+    assert turns >= 4, f"a looping walker should turn back repeatedly, turned {turns} times"
+
+
+def test_timeline_events_take_effect_at_their_time():
+    world = make_world(
+        [{"id": "a", "pose": [0, 0, 0]}, {"id": "b", "pose": [1.2, 0, math.pi]},
+         {"id": "n", "pose": [-3, 3, 0], "present": False},
+         {"id": "l", "pose": [3, -3, 0]}],
+        groups=[{"id": "g", "members": ["a", "b"]}],
+        events=[{"t": 1.0, "type": "arrive", "person": "n"},
+                {"t": 1.5, "type": "say", "person": "a", "text": "Hello robot!"},
+                {"t": 2.0, "type": "leave", "person": "l"},
+                {"t": 2.0, "type": "join_group", "person": "n", "group": "g"},
+                {"t": 2.5, "type": "look_at_robot", "person": "l", "duration_s": 1.0}])
+    sim = sim_of(world)
+    assert "n" not in by_id(sim)
+    run(sim, 0.9)
+    assert "n" not in by_id(sim) and "l" in by_id(sim)
+    run(sim, 1.2, t0=0.9)
+    assert by_id(sim)["n"].x == pytest.approx(-3.0, abs=0.05)
+    assert sim.pop_speech() == []
+    run(sim, 1.6, t0=1.2)
+    said = sim.pop_speech()
+    assert [(u.person_id, u.text, u.t_s) for u in said] == [("a", "Hello robot!", 1.5)]
+    assert sim.pop_speech() == [], "an utterance is handed out once"
+    assert by_id(sim)["a"].speaking
+    run(sim, 2.1, t0=1.6)
+    assert "l" not in by_id(sim), "a person who left is gone"
+    assert sorted(sim.groups()["g"]) == ["a", "b", "n"]
+    run(sim, 20.0, t0=2.1)
+    assert not by_id(sim)["a"].speaking, "speaking ends after the utterance's duration"
+    cx, cy = sim.group_centre("g")
+    for pid in "abn":
+        p = by_id(sim)[pid]
+        assert math.hypot(p.x - cx, p.y - cy) == pytest.approx(0.6, abs=0.15), pid
+    xy, radii = sim.positions_and_radii()
+    assert xy.shape == (3, 2) and radii.shape == (3,)
+    assert xy[:, 0] == pytest.approx([p.x for p in sim.ground_truth()])
+
+
+def test_walk_to_leaves_the_group_and_look_at_robot_turns_to_it():
+    world = make_world(
+        [{"id": "a", "pose": [0, 0, 0]}, {"id": "b", "pose": [1.2, 0, math.pi]},
+         {"id": "c", "pose": [0, 3, 0]}],
+        groups=[{"id": "g", "members": ["a", "b"]}],
+        events=[{"t": 0.5, "type": "walk_to", "person": "a", "goal": [-3, -3], "speed_mps": 1.2},
+                {"t": 0.5, "type": "look_at_robot", "person": "c", "duration_s": 3.0}])
+    sim = sim_of(world)
+    robot = (3.0, 3.0)
+    run(sim, 2.0, robot, 0.3)
+    c = by_id(sim)["c"]
+    assert abs(c.yaw) < 0.05, "c should face the robot (straight east)"
+    run(sim, 10.0, robot, 0.3, t0=2.0)
+    a = by_id(sim)["a"]
+    assert math.hypot(a.x + 3, a.y + 3) < 0.3 and a.group_id is None
+    assert sim.groups() == {}, "a group of one is no group"
+
+
+def test_bad_steps_and_robot_inputs():
+    sim = sim_of(make_world([{"id": "a", "pose": [0, 0, 0]}]))
+    with pytest.raises(ValueError, match="dt_s"):
+        sim.step(1.0, -0.1)
+    with pytest.raises(ValueError, match="t_s"):
+        sim.step(math.nan, 0.1)
+    sim.step(0.1, 0.1, (math.nan, 0.0), 0.3)  # no valid robot: ignored, no crash
+    assert by_id(sim)["a"].x == 0.0
+
+
+@pytest.mark.parametrize("section, key, value, match", [
+    ("sim", "person_radius_m", -0.1, "people.sim.person_radius_m"),
+    ("sim", "anisotropy", 1.5, "people.sim.anisotropy"),
+    ("sim", "waypoints_avoid", "yes", "people.sim.waypoints_avoid"),
+    ("sim", "relaxation_time_s", math.nan, "people.sim.relaxation_time_s"),
+    ("sim", "radius", 0.3, "unknown parameter.*radius"),
+    ("perception", "range_max_m", 0.1, "people.perception.range_max_m"),
+    ("perception", "dropout_prob", 1.0, "people.perception.dropout_prob"),
+    ("perception", "fov_rad", 0.0, "people.perception.fov_rad"),
+    ("publisher", "face_height_standing_m", 5.0, "people.publisher.face_height_standing_m"),
+])
+def test_bad_parameters_name_the_field(section, key, value, match):
+    with pytest.raises(ValueError, match=match):
+        PeopleConfig.from_params({section: {key: value}})
+
+
+def test_unknown_section_is_refused():
+    with pytest.raises(ValueError, match="unknown section.*simulation"):
+        PeopleConfig.from_params({"simulation": {}})

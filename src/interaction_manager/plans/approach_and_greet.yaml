@@ -1,0 +1,50 @@
+# Join a person who wants to interact, look at them and wave (concurrently), then greet.
+name: approach_and_greet
+description: Join a person who wants to interact, look at them and wave (at once), then greet.
+arguments:
+  target: null                       # ROS4HRI person id (required)
+  greeting: "Hello! I am ARI. How can I help you?"   # what the robot says
+  timeout_s: 60.0                    # navigation timeout (s)
+places: [start, with_person, near, to_look, to_wave, look_done, wave_done, done, failed, lost]
+initial_marking: {start: 1}
+terminal: {done: succeeded, failed: failed, lost: failed}
+transitions:
+  - name: not_here
+    inputs: [start]
+    guard: "not present(target)"
+    outputs: [failed]
+    explain: "person ${target} is not present"
+  - name: approach
+    inputs: [start]
+    guard: "present(target)"
+    outputs: [with_person]
+    action: {kind: navigate, target_type: person, target_id: "${target}", mode: join,
+             timeout: "${timeout_s}"}
+    outcomes: {succeeded: near, failed: failed}
+    explain: "approaching person ${target}: ${why(target)}"
+  # Fork: look at the person and wave at the same time (both best effort), join to greet.
+  - name: face_person
+    inputs: [near]
+    outputs: [to_look, to_wave]
+    explain: "near person ${target} (${distance(target)} m): looking and waving"
+  - name: look
+    inputs: [to_look]
+    action: {kind: look_at, target_type: person, target_id: "${target}", timeout: 5.0}
+    outcomes: {succeeded: look_done, failed: look_done}
+    explain: "looking at person ${target}"
+  - name: wave
+    inputs: [to_wave]
+    action: {kind: gesture, name: wave, target_type: person, target_id: "${target}", timeout: 10.0}
+    outcomes: {succeeded: wave_done, failed: wave_done}
+    explain: "waving at person ${target}"
+  - name: greet
+    inputs: [look_done, wave_done]
+    action: {kind: say, text: "${greeting}", to: "${target}"}
+    outcomes: {succeeded: done, failed: failed}
+    explain: "greeting person ${target}"
+  - name: target_left
+    event: person_left
+    guard: "event.person == target"
+    inputs: [with_person]
+    outputs: [lost]
+    explain: "person ${target} left; interaction ended"

@@ -1,0 +1,73 @@
+# Lead a person to a named place of the world, checking that they follow.
+name: guide
+description: Lead a person to a named place of the world, checking that they follow.
+arguments:
+  person: null                       # ROS4HRI person id of who is guided (required)
+  place: null                        # a named place of the world (world file `places`)
+  follow_distance_m: 3.0             # farther than this from the robot: not following (m)
+  give_up_s: 30.0                    # not following for this long ends the plan (s)
+  timeout_s: 120.0                   # navigation timeout (s)
+places: [start, told, guiding, lagging, arrived, done, failed, lost]
+initial_marking: {start: 1}
+terminal: {done: succeeded, failed: failed, lost: failed}
+transitions:
+  - name: unknown_place
+    inputs: [start]
+    guard: "len(place(place)) != 3"
+    outputs: [failed]
+    explain: "no place named '${place}' in the world; places: ${places}"
+  - name: not_here
+    inputs: [start]
+    guard: "len(place(place)) == 3 and not present(person)"
+    outputs: [failed]
+    explain: "person ${person} is not present"
+  - name: tell
+    inputs: [start]
+    guard: "len(place(place)) == 3 and present(person)"
+    action: {kind: say, text: "Please follow me to the ${words(place)}.", to: "${person}"}
+    outcomes: {succeeded: told, failed: told}
+    explain: "telling ${person} to follow to the ${place}"
+  - name: lead
+    inputs: [told]
+    outputs: [guiding]
+    action:
+      kind: navigate
+      target_type: person
+      target_id: "${person}"
+      mode: guide
+      pose: "${place(place)}"
+      timeout: "${timeout_s}"
+    outcomes: {succeeded: arrived, failed: failed}
+    explain: "guiding person ${person} to the ${place} at ${place(place)}"
+  - name: person_lagging
+    inputs: [guiding]
+    guard: "distance(person) > follow_distance_m"
+    outputs: [lagging]
+    action: {kind: say, text: "Please follow me.", to: "${person}"}
+    outcomes: {succeeded: [], failed: []}
+    explain: "person ${person} is ${distance(person)} m behind (> ${follow_distance_m} m): asking them to follow"
+  - name: person_caught_up
+    inputs: [lagging]
+    guard: "distance(person) <= follow_distance_m"
+    outputs: [guiding]
+    explain: "person ${person} follows again"
+  - name: person_gave_up
+    inputs: [lagging]
+    after_s: "${give_up_s}"
+    outputs: [failed]
+    explain: "person ${person} did not follow for ${give_up_s} s"
+  - name: arrive
+    inputs: [arrived, guiding]
+    action: {kind: say, text: "Here is the ${words(place)}.", to: "${person}"}
+    outcomes: {succeeded: done, failed: done}
+    explain: "arrived at the ${place} with ${person}"
+  - name: arrive_alone
+    inputs: [arrived, lagging]
+    outputs: [failed]
+    explain: "arrived at the ${place} but ${person} did not follow"
+  - name: person_left
+    event: person_left
+    guard: "event.person == person"
+    inputs: [guiding]
+    outputs: [lost]
+    explain: "person ${person} left while being guided"

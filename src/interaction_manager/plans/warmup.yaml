@@ -1,0 +1,90 @@
+# Started with the manager. The social monitoring task: it watches the social state and the
+# dialogue and starts the interaction plans, with `idle` in between.
+name: warmup
+description: >-
+  Start-up plan: starts idle, then watches the social and dialogue state and starts
+  approach_and_greet (someone wants to interact), join_group (a group member calls the robot)
+  and guide (someone asks for a place), one at a time.
+knowledge:
+  interactions: 0        # interaction plans started so far
+  candidate: ""          # person or group the next interaction is for
+  place_wanted: ""       # the place asked for by a guide request
+places: [boot, watching, to_greet, to_join, to_guide, idle_stopped, resume, done]
+initial_marking: {boot: 1}
+terminal: {done: succeeded}
+transitions:
+  - name: start_idle
+    inputs: [boot]
+    outputs: [watching]
+    action: {kind: start_plan, plan: idle}
+    outcomes: {succeeded: [], failed: []}
+    explain: "social monitoring started; idle behaviour until someone wants to interact"
+
+  - name: notice_person
+    event: wants_to_interact
+    inputs: [watching]
+    outputs: [to_greet]
+    guard: "not any_plan_running('approach_and_greet', 'join_group', 'guide')"
+    set: {candidate: "${event.person}"}
+    action: {kind: stop_plan, plan: idle}
+    outcomes: {succeeded: idle_stopped, failed: idle_stopped}
+    explain: "person ${event.person} wants to interact: ${event.reason}"
+  - name: greet
+    inputs: [to_greet, idle_stopped]
+    outputs: [watching]
+    set: {interactions: "${interactions + 1}"}
+    action: {kind: start_plan, plan: approach_and_greet, args: {target: "${candidate}"}, wait: true}
+    outcomes: {succeeded: resume, failed: resume}
+    explain: "approaching person ${candidate}: ${why(candidate)}"
+
+  - name: called_by_group
+    event: intent
+    inputs: [watching]
+    outputs: [to_join]
+    guard: >-
+      event.intent == 'call_robot' and group_of(event.speaker) != ''
+      and not any_plan_running('join_group', 'guide')
+    set: {candidate: "${group_of(event.speaker)}"}
+    action: {kind: stop_plan, plan: idle}
+    outcomes: {succeeded: idle_stopped, failed: idle_stopped}
+    explain: "${event.speaker} of group ${group_of(event.speaker)} called the robot: '${event.text}'"
+  - name: join
+    inputs: [to_join, idle_stopped]
+    outputs: [watching]
+    set: {interactions: "${interactions + 1}"}
+    action: {kind: start_plan, plan: join_group, args: {group: "${candidate}"}, wait: true}
+    outcomes: {succeeded: resume, failed: resume}
+    explain: "joining group ${candidate}: one of its members called the robot"
+
+  - name: asked_for_place
+    event: intent
+    inputs: [watching]
+    outputs: [to_guide]
+    guard: "event.intent == 'guide_request' and event.place in places and not plan_running('guide')"
+    set: {candidate: "${event.speaker}", place_wanted: "${event.place}"}
+    action: {kind: stop_plan, plan: idle}
+    outcomes: {succeeded: idle_stopped, failed: idle_stopped}
+    explain: "${event.speaker} asked for the ${event.place}: '${event.text}'"
+  - name: guide_person
+    inputs: [to_guide, idle_stopped]
+    outputs: [watching]
+    set: {interactions: "${interactions + 1}"}
+    action:
+      kind: start_plan
+      plan: guide
+      args: {person: "${candidate}", place: "${place_wanted}"}
+      wait: true
+    outcomes: {succeeded: resume, failed: resume}
+    explain: "guiding ${candidate} to the ${place_wanted}, as asked"
+
+  - name: back_to_idle
+    inputs: [resume]
+    guard: "not any_plan_running('approach_and_greet', 'join_group', 'guide', 'idle')"
+    action: {kind: start_plan, plan: idle}
+    outcomes: {succeeded: [], failed: []}
+    explain: "interaction over; back to idle"
+  - name: shutdown
+    event: shutdown
+    inputs: [watching]
+    outputs: [done]
+    explain: "shut down on request"

@@ -1,0 +1,85 @@
+"""A plan's knowledge base: its arguments, its own facts, and views of the social and dialogue state.
+
+Each running plan has one. The manager writes the *reserved* keys (the social state, the dialogue
+state, the status of every plan, the world's places, the time); the plan's transitions write
+their own keys (``set:``); guards and templates read all of them, directly (``target``,
+``dialogue.last_intent``) or through the functions below (``distance(target) < 2.5``).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Callable, Mapping
+from typing import Any
+
+#: Keys the manager keeps up to date in every knowledge base (plans may read, not write, them).
+RESERVED_KEYS: dict[str, Any] = {
+    "people": {},  # person id -> facts (see interaction_manager.social.PersonFacts.as_dict)
+    "groups": {},  # group id -> list of member ids
+    "dialogue": {},  # latest dialogue facts: active, last_intent, last_speaker, last_text, entities
+    "robot": {},  # {"x", "y", "theta"} in map (m, rad)
+    "places": {},  # named places of the world: name -> [x, y, theta]
+    "plans": {},  # plan name -> status ("running", "succeeded", "failed", "stopped")
+    "now": 0.0,  # time (s) of the latest step
+    "event": {},  # the event being handled (name + payload), {} outside event handling
+}
+
+
+class KnowledgeBase:
+    """A dict of facts with the guard functions bound to it."""
+
+    def __init__(self, initial: Mapping[str, Any] | None = None) -> None:
+        self._facts: dict[str, Any] = copy.deepcopy(RESERVED_KEYS)
+        self._facts.update(copy.deepcopy(dict(initial or {})))
+
+    def __getitem__(self, key: str) -> Any:
+        return self._facts[key]
+
+    def get(self, key: str, default: Any = None) -> Any:
+        return self._facts.get(key, default)
+
+    def update(self, facts: Mapping[str, Any]) -> None:
+        """Merge ``facts`` (top-level keys replaced)."""
+        self._facts.update(facts)
+
+    def snapshot(self) -> dict[str, Any]:
+        """A deep copy of every fact (for status messages and tests)."""
+        return copy.deepcopy(self._facts)
+
+    @property
+    def env(self) -> Mapping[str, Any]:
+        """The names guards and templates read."""
+        return self._facts
+
+    def person(self, pid: Any) -> Mapping[str, Any]:
+        return self._facts["people"].get(str(pid), {}) if pid else {}
+
+    def functions(self) -> dict[str, Callable[..., Any]]:
+        """The guard functions, bound to this knowledge base."""
+        return {
+            "present": lambda pid: bool(self.person(pid).get("present", False)),
+            "distance": lambda pid: float(self.person(pid).get("distance", math.inf)),
+            "wants_to_interact": lambda pid: bool(self.person(pid).get("wants_to_interact")),
+            "engagement": lambda pid: str(self.person(pid).get("engagement", "unknown")),
+            "engaged": lambda pid: self.person(pid).get("engagement") == "engaged",
+            "facing": lambda pid: bool(self.person(pid).get("facing", False)),
+            "speaking": lambda pid: bool(self.person(pid).get("speaking", False)),
+            "group_of": lambda pid: str(self.person(pid).get("group", "")),
+            "members": lambda gid: list(self._facts["groups"].get(str(gid), [])),
+            "plan_running": lambda name: self._facts["plans"].get(str(name)) == "running",
+            "any_plan_running": lambda *names: any(
+                self._facts["plans"].get(str(n)) == "running" for n in names
+            ),
+            "why": lambda pid: str(self.person(pid).get("reason", "")),
+            "place": lambda name: list(self._facts["places"].get(str(name), [])),
+            "words": lambda name: str(name).replace("_", " "),
+            "len": len,
+            "abs": abs,
+            "min": min,
+            "max": max,
+        }
+
+
+#: The names of the guard functions (checked at plan load).
+FUNCTION_NAMES: frozenset[str] = frozenset(KnowledgeBase().functions())

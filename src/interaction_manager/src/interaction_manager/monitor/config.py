@@ -1,0 +1,67 @@
+"""Parameters of the monitor node (config/monitor.yaml), read once and validated."""
+
+from __future__ import annotations
+
+import ipaddress
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from typing import Any
+
+
+@dataclass(frozen=True)
+class MonitorConfig:
+    """What the monitor serves, where, and how often.
+
+    Binding to anything but a loopback address exposes the page (and, with the token, the
+    overrides) to the network: it takes setting ``host`` explicitly.
+    """
+
+    host: str = "127.0.0.1"  # interface to bind; 0.0.0.0 for all (explicit choice)
+    port: int = 8090  # TCP port; 0 picks a free one (tests)
+    token: str = ""  # override token; empty: a random one is made and logged at start
+    scene_rate_hz: float = 10.0  # how often robot, gaze and people are sampled
+    push_period_s: float = 0.1  # SSE: changes are batched at most this long
+    keepalive_s: float = 10.0  # SSE: a comment line this often keeps proxies and clients awake
+    max_explanations: int = 50  # interaction-state explanations kept (newest first)
+    max_utterances: int = 50  # utterances kept per conversation and for the robot
+    max_overrides: int = 20  # override outcomes kept (newest first)
+    call_timeout_s: float = 5.0  # how long an override waits for the manager's service
+
+    def __post_init__(self) -> None:
+        def bad(name: str, allowed: str) -> ValueError:
+            return ValueError(f"monitor: parameter {name}={getattr(self, name)!r}: {allowed}")
+
+        try:
+            ipaddress.ip_address(self.host)
+        except ValueError:
+            if self.host != "localhost":
+                raise bad("host", "must be an IP address (127.0.0.1, 0.0.0.0, ...) or localhost")
+        if not isinstance(self.port, int) or not 0 <= self.port <= 65535:
+            raise bad("port", "must be an integer in [0, 65535]")
+        if not isinstance(self.token, str) or (self.token and len(self.token) < 8):
+            raise bad("token", "must be empty (a random one) or a string of at least 8 characters")
+        for name in ("scene_rate_hz", "push_period_s", "keepalive_s", "call_timeout_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
+                raise bad(name, "must be a finite number > 0")
+        for name in ("max_explanations", "max_utterances", "max_overrides"):
+            v = getattr(self, name)
+            if not isinstance(v, int) or isinstance(v, bool) or v < 1:
+                raise bad(name, "must be an integer >= 1")
+
+    @property
+    def loopback(self) -> bool:
+        return self.host == "localhost" or ipaddress.ip_address(self.host).is_loopback
+
+    @classmethod
+    def from_params(cls, params: Mapping[str, Any] | None) -> MonitorConfig:
+        """From the node's private parameters; unknown names are refused (typos)."""
+        params = dict(params or {})
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(params) - known)
+        if unknown:
+            raise ValueError(f"monitor: unknown parameters {unknown}; known: {sorted(known)}")
+        if "port" in params and isinstance(params["port"], float) and params["port"].is_integer():
+            params["port"] = int(params["port"])
+        return cls(**params)

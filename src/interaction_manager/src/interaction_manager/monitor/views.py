@@ -1,0 +1,99 @@
+"""Plain data in, the page's JSON sections out (no ROS types here).
+
+Numbers are rounded (mm, mrad) so that an unchanged scene gives an equal section (no push) and
+the JSON stays small; a non-finite pose is never sent: the item is left out and an error line
+says why. Strings are passed as they are: the page always shows them as text.
+"""
+
+from __future__ import annotations
+
+import base64
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from spring_common.people import TrackedPerson
+
+
+def _r(v: float, digits: int = 3) -> float:
+    return round(float(v), digits)
+
+
+def _finite(*values: float) -> bool:
+    return all(isinstance(v, int | float) and math.isfinite(v) for v in values)
+
+
+def map_view(width: int, height: int, resolution_m: float, origin_xy_yaw: Sequence[float],
+             data: Sequence[int] | np.ndarray) -> dict[str, Any]:
+    """An occupancy grid (row-major, row 0 at the origin, values -1 unknown, 0..100) as
+    ``cells``: base64 of one byte per cell, 0 free, 1 occupied (>= 50), 2 unknown.
+
+    Raises ValueError when the sizes disagree (a malformed grid draws nothing).
+    """
+    cells = np.asarray(data, dtype=np.int16).ravel()
+    if width <= 0 or height <= 0 or cells.size != width * height:
+        raise ValueError(f"map: {cells.size} cells for {width} x {height}")
+    if not (_finite(resolution_m, *origin_xy_yaw) and resolution_m > 0):
+        raise ValueError(f"map: bad resolution {resolution_m!r} or origin {origin_xy_yaw!r}")
+    coded = np.where(cells < 0, 2, np.where(cells >= 50, 1, 0)).astype(np.uint8)
+    return {"width": int(width), "height": int(height), "resolution_m": float(resolution_m),
+            "origin": [_r(v, 4) for v in origin_xy_yaw],
+            "cells": base64.b64encode(coded.tobytes()).decode("ascii")}
+
+
+def person_view(p: TrackedPerson) -> dict[str, Any] | None:
+    """One tracked person; None when its pose is not finite."""
+    if not _finite(p.x, p.y, p.yaw):
+        return None
+    v = (p.vx, p.vy) if _finite(p.vx, p.vy) else (0.0, 0.0)
+    return {"id": p.id, "x": _r(p.x), "y": _r(p.y), "yaw": _r(p.yaw),
+            "vx": _r(v[0], 2), "vy": _r(v[1], 2), "posture": p.posture.name.lower(),
+            "engagement": p.engagement.name.lower(), "speaking": bool(p.speaking),
+            "group": p.group_id}
+
+
+def scene_view(robot: Sequence[float] | None, robot_radius_m: float | None, gaze: Sequence[float] | None, people: Iterable[TrackedPerson],
+               groups: Mapping[str, Sequence[str]], goal: Sequence[float] | None = None,
+               path: Iterable[Sequence[float]] = (), errors: Iterable[str] = (),
+               frame: str = "map") -> dict[str, Any]:
+    """The top-down scene: robot (x, y, yaw) and its radius, gaze target (x, y, z), people,
+    groups (id -> members), navigation goal (x, y, yaw) and path [(x, y), ...], in ``frame``.
+
+    No time stamp in it, on purpose: a still scene gives an equal section, hence no push.
+    """
+    errors = list(errors)
+    robot_v = None
+    if robot is not None:
+        if _finite(*robot):
+            robot_v = {"x": _r(robot[0]), "y": _r(robot[1]), "yaw": _r(robot[2]),
+                       "radius_m": None if robot_radius_m is None else _r(robot_radius_m)}
+        else:
+            errors.append("robot pose is not finite")
+    gaze_v = None
+    if gaze is not None:
+        if _finite(*gaze):
+            gaze_v = {"x": _r(gaze[0]), "y": _r(gaze[1]), "z": _r(gaze[2])}
+        else:
+            errors.append("gaze target is not finite")
+    people_v = []
+    for p in sorted(people, key=lambda q: q.id):
+        pv = person_view(p)
+        if pv is None:
+            errors.append(f"person {p.id}: pose is not finite")
+        else:
+            people_v.append(pv)
+    goal_v = None
+    if goal is not None and _finite(*goal):
+        goal_v = {"x": _r(goal[0]), "y": _r(goal[1]), "yaw": _r(goal[2]) if len(goal) > 2 else None}
+    path_v = [[_r(q[0], 2), _r(q[1], 2)] for q in path if _finite(q[0], q[1])]
+    return {"frame": frame, "robot": robot_v,
+            "gaze": gaze_v, "people": people_v,
+            "groups": [{"id": g, "members": list(m)} for g, m in sorted(groups.items())],
+            "goal": goal_v, "path": path_v, "errors": errors}
+
+
+def push_newest(items: list[dict[str, Any]], item: dict[str, Any], keep: int) -> list[dict]:
+    """``item`` prepended to ``items`` (newest first), at most ``keep`` kept."""
+    return [item, *items][:keep]

@@ -1,0 +1,80 @@
+"""Where to look for a person or a group (ROS-free): face height and the group policy.
+
+A person is looked at at face height above the ground position of its ``person_<id>`` frame (in
+the people's reference frame, ``map``, z up from the floor), the height depending on posture.
+A group is looked at at its centre or at one member, chosen by ``group_policy``:
+
+- ``center``: the mean position of the fresh members, at standing face height;
+- ``nearest``: the member nearest to the robot;
+- ``speaking``: the member who speaks (the nearest speaker), else the nearest member.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+from spring_common.people import Posture, TrackedPerson
+
+GROUP_POLICIES = ("center", "nearest", "speaking")
+
+
+@dataclass(frozen=True)
+class FaceHeights:
+    """Height of the face above the floor (m) by posture; ``other`` for the rest."""
+
+    standing_m: float = 1.6
+    sitting_m: float = 1.2
+    other_m: float = 1.4
+
+    def __post_init__(self) -> None:
+        for name in ("standing_m", "sitting_m", "other_m"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and 0.0 < value < 3.0):
+                raise ValueError(f"face_height.{name}: {value!r} must be in (0, 3) m")
+
+    def of(self, posture: Posture) -> float:
+        if posture == Posture.STANDING:
+            return self.standing_m
+        if posture == Posture.SITTING:
+            return self.sitting_m
+        return self.other_m
+
+
+def person_face(person: TrackedPerson, heights: FaceHeights) -> tuple[float, float, float]:
+    """(x, y, z) of the person's face in the people's reference frame."""
+    return (person.x, person.y, heights.of(person.posture))
+
+
+def group_target(
+    policy: str,
+    members: Sequence[str],
+    persons: Mapping[str, TrackedPerson],
+    robot_xy: tuple[float, float],
+    heights: FaceHeights,
+) -> tuple[tuple[float, float, float], str] | None:
+    """(point, description) to look at for a group, or None if no member is fresh.
+
+    ``robot_xy`` is the robot's position in the people's reference frame (for ``nearest``).
+    """
+    if policy not in GROUP_POLICIES:
+        raise ValueError(f"group_policy: {policy!r} is not one of {', '.join(GROUP_POLICIES)}")
+    fresh = [persons[m] for m in members if m in persons]
+    if not fresh:
+        return None
+    if policy == "center":
+        x = sum(p.x for p in fresh) / len(fresh)
+        y = sum(p.y for p in fresh) / len(fresh)
+        z = sum(heights.of(p.posture) for p in fresh) / len(fresh)
+        return (x, y, z), "centre"
+
+    def distance(p: TrackedPerson) -> float:
+        return math.hypot(p.x - robot_xy[0], p.y - robot_xy[1])
+
+    pool = fresh
+    if policy == "speaking":
+        speakers = [p for p in fresh if p.speaking]
+        pool = speakers or fresh
+    chosen = min(pool, key=distance)
+    return person_face(chosen, heights), f"member '{chosen.id}'"

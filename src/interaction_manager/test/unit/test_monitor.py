@@ -1,0 +1,330 @@
+"""The monitor's ROS-free core: config, state, views, override validation and the HTTP server."""
+
+from __future__ import annotations
+
+import base64
+import http.client
+import json
+import math
+import re
+import threading
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+from interaction_manager.monitor.config import MonitorConfig
+from interaction_manager.monitor.overrides import OverrideError, Overrides, parse_args
+from interaction_manager.monitor.server import MonitorServer, token_ok
+from interaction_manager.monitor.state import MonitorState
+from interaction_manager.monitor.views import map_view, scene_view
+from spring_common.people import Engagement, Posture, TrackedPerson
+
+WEB = Path(__file__).resolve().parents[2] / "web"
+TOKEN = "secret-token-123"
+PLANNER = {
+    "connected": True,
+    "available": [
+        {"name": "approach_and_greet", "description": "greet",
+         "arguments": {"target": None, "timeout_s": 60.0}},
+        {"name": "idle", "description": "alive", "arguments": {}},
+    ],
+    "running": [{"name": "idle", "state": "running", "args": {}, "marking": {"wait": 1},
+                 "places": ["wait", "done"], "explanation": "", "tasks": []}],
+    "explanations": [],
+}
+
+
+def person(pid: str, x: float, y: float, **kw) -> TrackedPerson:
+    return TrackedPerson(id=pid, x=x, y=y, yaw=0.5, **kw)
+
+
+# ---- config --------------------------------------------------------------------------------
+def test_config_defaults_bind_loopback() -> None:
+    cfg = MonitorConfig.from_params({})
+    assert cfg.host == "127.0.0.1" and cfg.loopback
+
+
+@pytest.mark.parametrize(("params", "match"), [
+    ({"port": 70000}, r"port=70000"),
+    ({"host": "example.org"}, r"host='example.org'"),
+    ({"token": "short"}, r"token='short'.*at least 8"),
+    ({"scene_rate_hz": 0}, r"scene_rate_hz=0"),
+    ({"max_explanations": 0}, r"max_explanations=0"),
+    ({"prot": 1}, r"unknown parameters \['prot'\]"),
+])
+def test_config_rejects_bad_values(params: dict, match: str) -> None:
+    with pytest.raises(ValueError, match=match):
+        MonitorConfig.from_params(params)
+
+
+def test_config_explicit_other_interface_is_not_loopback() -> None:
+    assert not MonitorConfig(host="0.0.0.0").loopback
+
+
+# ---- state ---------------------------------------------------------------------------------
+def test_state_equal_value_is_not_a_change() -> None:
+    state = MonitorState()
+    v1 = state.set("scene", {"a": 1})
+    assert state.set("scene", {"a": 1}) == v1
+    assert state.wait_changes(v1, 0.0) == (v1, {})
+    v2 = state.set("planner", {"b": 2})
+    assert v2 == v1 + 1
+    assert state.wait_changes(v1, 0.0) == (v2, {"planner": {"b": 2}})
+
+
+def test_state_wakes_a_waiter() -> None:
+    state = MonitorState()
+    got: list = []
+    t = threading.Thread(target=lambda: got.append(state.wait_changes(0, 10.0)))
+    t.start()
+    state.set("overrides", [{"id": 1}])
+    t.join(5.0)
+    assert got and got[0][1] == {"overrides": [{"id": 1}]}
+
+
+def test_state_unknown_section() -> None:
+    with pytest.raises(KeyError, match="unknown section 'nope'"):
+        MonitorState().set("nope", 1)
+
+
+def test_state_copies_values() -> None:
+    state = MonitorState()
+    value = {"people": []}
+    state.set("scene", value)
+    value["people"].append("x")
+    assert state.get("scene") == {"people": []}
+
+
+# ---- views ---------------------------------------------------------------------------------
+def test_map_view_codes_cells() -> None:
+    v = map_view(3, 2, 0.05, (-1.0, -2.0, 0.0), [0, 100, -1, 49, 50, 0])
+    assert list(base64.b64decode(v["cells"])) == [0, 1, 2, 0, 1, 0]
+    assert v["origin"] == [-1.0, -2.0, 0.0] and v["width"] == 3 and v["height"] == 2
+
+
+def test_map_view_rejects_wrong_size() -> None:
+    with pytest.raises(ValueError, match="5 cells for 3 x 2"):
+        map_view(3, 2, 0.05, (0, 0, 0), [0] * 5)
+
+
+def test_scene_view_people_groups_and_bad_poses() -> None:
+    people = [person("p2", 1.0, 2.0, posture=Posture.SITTING, engagement=Engagement.ENGAGED,
+                     speaking=True, group_id="g1"),
+              person("p1", 1.23456, -0.5), TrackedPerson(id="p3", x=math.nan, y=0.0, yaw=0.0)]
+    v = scene_view((0.5, 0.25, 1.0), 0.3, (2.0, 1.0, 1.2), people, {"g1": ["p2", "p4"]},
+                   goal=(3.0, 1.0, 0.0), path=[(0.5, 0.25), (3.0, 1.0), (math.inf, 0.0)])
+    assert [p["id"] for p in v["people"]] == ["p1", "p2"]
+    assert v["people"][0]["x"] == 1.235
+    assert v["people"][1]["posture"] == "sitting" and v["people"][1]["group"] == "g1"
+    assert v["people"][1]["engagement"] == "engaged" and v["people"][1]["speaking"] is True
+    assert v["robot"] == {"x": 0.5, "y": 0.25, "yaw": 1.0, "radius_m": 0.3}
+    assert v["gaze"] == {"x": 2.0, "y": 1.0, "z": 1.2}
+    assert v["groups"] == [{"id": "g1", "members": ["p2", "p4"]}]
+    assert v["path"] == [[0.5, 0.25], [3.0, 1.0]]
+    assert v["errors"] == ["person p3: pose is not finite"]
+    json.dumps(v)  # JSON-able
+
+
+def test_scene_view_non_finite_robot_is_left_out() -> None:
+    v = scene_view((math.nan, 0.0, 0.0), 0.3, None, [], {})
+    assert v["robot"] is None and v["errors"] == ["robot pose is not finite"]
+
+
+# ---- overrides -----------------------------------------------------------------------------
+def make_overrides() -> tuple[MonitorState, Overrides, list]:
+    state = MonitorState()
+    state.set("planner", PLANNER)
+    state.set("scene", scene_view(None, None, None, [person("p1", 1.0, 0.0)], {}))
+    calls: list = []
+    ov = Overrides(state)
+    for name in Overrides.NAMES:
+        ov.set_handler(name, lambda a, n=name: calls.append((n, a)) or f"{n} done")
+    return state, ov, calls
+
+
+def test_parse_args_forms() -> None:
+    assert parse_args("target=p1 timeout_s=30") == {"target": "p1", "timeout_s": "30"}
+    assert parse_args({"target": "p1", "n": 2, "ok": True}) == {"target": "p1", "n": "2", "ok": "true"}
+    with pytest.raises(OverrideError, match="'target' is not of the form key=value"):
+        parse_args("target")
+    with pytest.raises(OverrideError, match="argument name '1x'"):
+        parse_args({"1x": "a"})
+    with pytest.raises(OverrideError, match="list values are not allowed"):
+        parse_args({"a": [1]})
+
+
+def test_start_plan_ok() -> None:
+    state, ov, calls = make_overrides()
+    out = ov.execute("start_plan", {"plan": "approach_and_greet", "args": "target=p1"})
+    assert out["ok"] and out["status"] == 200 and out["message"] == "start_plan done"
+    assert calls == [("start_plan", {"plan": "approach_and_greet", "args": {"target": "p1"}})]
+    assert state.get("overrides")[0]["ok"] is True
+
+
+@pytest.mark.parametrize(("name", "args", "status", "match"), [
+    ("start_plan", {"plan": "dance"}, 400, r"unknown plan 'dance'; available: approach_and_greet, idle"),
+    ("start_plan", {"plan": "approach_and_greet"}, 400, r"missing required argument\(s\) target"),
+    ("start_plan", {"plan": "approach_and_greet", "args": "target=p1 speed=2"}, 400,
+     r"unknown argument\(s\) speed; its arguments: target, timeout_s"),
+    ("start_plan", {"plan": "idle"}, 409, r"'idle' is already running"),
+    ("start_plan", {}, 400, r"missing 'plan'"),
+    ("start_plan", ["idle"], 400, r"must be a JSON object"),
+    ("stop_plan", {"plan": "approach_and_greet"}, 409, r"not running \(running: idle\)"),
+    ("start_interaction", {"person": "p9"}, 400, r"'p9' is not tracked now \(tracked: p1\)"),
+    ("start_conversation", {"person": 3}, 400, r"missing 'person'"),
+    ("launch_rocket", {}, 404, r"unknown override 'launch_rocket'"),
+])
+def test_bad_overrides_change_nothing(name: str, args, status: int, match: str) -> None:
+    state, ov, calls = make_overrides()
+    before = (state.get("planner"), state.get("scene"))
+    out = ov.execute(name, args)
+    assert not out["ok"] and out["status"] == status
+    assert re.search(match, out["message"]), out["message"]
+    assert calls == [] and (state.get("planner"), state.get("scene")) == before
+
+
+def test_missing_handler_and_failing_handler() -> None:
+    state, ov, _ = make_overrides()
+    ov.set_handler("stop_plan", None, missing="the manager's stop service is not available")
+    out = ov.execute("stop_plan", {"plan": "idle"})
+    assert out["status"] == 503 and "stop service is not available" in out["message"]
+
+    def boom(_args):
+        raise RuntimeError("service call timed out")
+
+    ov.set_handler("stop_plan", boom)
+    out = ov.execute("stop_plan", {"plan": "idle"})
+    assert out["status"] == 502 and "service call timed out" in out["message"]
+    assert [o["status"] for o in state.get("overrides")] == [502, 503]
+
+
+# ---- server --------------------------------------------------------------------------------
+@pytest.fixture
+def served():
+    state, ov, calls = make_overrides()
+    cfg = MonitorConfig(port=0, token=TOKEN, keepalive_s=0.5, push_period_s=0.01)
+    server = MonitorServer(cfg, state, ov, WEB).start()
+    try:
+        yield server, state, calls
+    finally:
+        server.stop()
+
+
+def get(server: MonitorServer, path: str) -> tuple[int, dict, bytes]:
+    try:
+        with urllib.request.urlopen(server.url.rstrip("/") + path, timeout=5) as r:
+            return r.status, dict(r.headers), r.read()
+    except urllib.error.HTTPError as e:
+        return e.code, dict(e.headers), e.read()
+
+
+def post(server: MonitorServer, name: str, body, token: str | None = TOKEN) -> tuple[int, dict]:
+    data = body if isinstance(body, bytes) else json.dumps(body).encode()
+    req = urllib.request.Request(server.url + f"api/override/{name}", data=data, method="POST",
+                                 headers={"Content-Type": "application/json"})
+    if token is not None:
+        req.add_header("X-Monitor-Token", token)
+    try:
+        with urllib.request.urlopen(req, timeout=5) as r:
+            return r.status, json.loads(r.read())
+    except urllib.error.HTTPError as e:
+        return e.code, json.loads(e.read())
+
+
+def test_server_page_and_static_files(served) -> None:
+    server, _, _ = served
+    status, headers, body = get(server, "/")
+    assert status == 200 and b"SPRING monitor" in body and headers["Content-Type"].startswith("text/html")
+    assert "script-src" not in headers["Content-Security-Policy"]  # default-src 'self' covers it
+    assert "default-src 'self'" in headers["Content-Security-Policy"]
+    status, headers, body = get(server, "/static/monitor.js")
+    assert status == 200 and b"EventSource" in body and "javascript" in headers["Content-Type"]
+    assert get(server, "/static/../../setup.py")[0] == 404
+    assert get(server, "/static/nothing.js")[0] == 404
+    assert get(server, "/api/nothing")[0] == 404
+
+
+def test_server_data_endpoints(served) -> None:
+    server, state, _ = served
+    status, _, body = get(server, "/api/state")
+    snap = json.loads(body)
+    assert status == 200 and snap["server_id"] == state.server_id
+    assert snap["sections"]["planner"]["running"][0]["name"] == "idle"
+    assert json.loads(get(server, "/api/scene")[2])["people"][0]["id"] == "p1"
+    assert json.loads(get(server, "/api/health")[2])["ok"] is True
+
+
+def test_server_overrides_need_the_token(served) -> None:
+    server, state, calls = served
+    for token in (None, "wrong-token-456", ""):
+        status, body = post(server, "stop_plan", {"plan": "idle"}, token=token)
+        assert status == 401 and "token" in body["message"]
+    assert calls == [] and state.get("overrides") == []
+    status, body = post(server, "stop_plan", {"plan": "idle"})
+    assert status == 200 and body["ok"] and calls == [("stop_plan", {"plan": "idle"})]
+
+
+def test_server_bad_overrides(served) -> None:
+    server, state, calls = served
+    planner = state.get("planner")
+    status, body = post(server, "start_plan", b"{not json")
+    assert status == 400 and "not JSON" in body["message"]
+    status, body = post(server, "start_plan", {"plan": "approach_and_greet", "args": "target"})
+    assert status == 400 and "key=value" in body["message"]
+    status, body = post(server, "start_interaction", {"person": "ghost"})
+    assert status == 400 and "'ghost' is not tracked" in body["message"]
+    assert calls == [] and state.get("planner") == planner
+
+
+def test_token_header_forms() -> None:
+    assert token_ok(TOKEN, {"Authorization": f"Bearer {TOKEN}"})
+    assert token_ok(TOKEN, {"X-Monitor-Token": TOKEN})
+    assert not token_ok("", {"X-Monitor-Token": ""})
+    assert not token_ok(TOKEN, {"X-Monitor-Token": TOKEN + "x"})
+
+
+def read_event(resp: http.client.HTTPResponse) -> tuple[str, dict]:
+    """The next SSE event (skipping retry lines and keepalive comments)."""
+    event, data = "", ""
+    while True:
+        line = resp.fp.readline().decode()
+        if not line:
+            raise EOFError("stream closed")
+        line = line.rstrip("\n")
+        if line.startswith("event: "):
+            event = line[7:]
+        elif line.startswith("data: "):
+            data = line[6:]
+        elif line == "" and event:
+            return event, json.loads(data)
+
+
+def test_server_sent_events_push_changes(served) -> None:
+    server, state, _ = served
+    conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=5)
+    conn.request("GET", "/api/events")
+    resp = conn.getresponse()
+    assert resp.status == 200 and resp.headers["Content-Type"].startswith("text/event-stream")
+    event, snap = read_event(resp)
+    assert event == "snapshot" and snap["sections"]["scene"]["people"][0]["id"] == "p1"
+    state.set("scene", scene_view(None, None, None, [person("p1", 2.0, 0.0)], {}))
+    event, upd = read_event(resp)
+    assert event == "update" and list(upd["sections"]) == ["scene"]
+    assert upd["sections"]["scene"]["people"][0]["x"] == 2.0
+    conn.close()
+
+
+def test_server_stop_ends_streams_and_frees_port(served) -> None:
+    server, _, _ = served
+    conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=5)
+    conn.request("GET", "/api/events")
+    resp = conn.getresponse()
+    assert read_event(resp)[0] == "snapshot"
+    server.stop()
+    with pytest.raises((EOFError, OSError)):
+        while True:
+            read_event(resp)
+    with pytest.raises(OSError):
+        urllib.request.urlopen(server.url, timeout=2)

@@ -88,6 +88,18 @@ class HeadKinematics:
             raise RobotModelError(f"pan joint '{self.pan.name}' must come before the tilt joint")
         self.min_distance_m = min_distance_m
 
+    @classmethod
+    def from_links(cls, model: RobotModel, root_link: str, pan_link: str, tilt_link: str,
+                   gaze_link: str, min_distance_m: float = 0.15) -> HeadKinematics:
+        """The head whose pan and tilt joints move ``pan_link`` and ``tilt_link`` (the frame
+        names of ``/robot/frames``), so that no joint name is written in the nodes."""
+        by_child = {j.child: j.name for j in model.joints.values()}
+        for link in (pan_link, tilt_link):
+            if link not in by_child:
+                raise RobotModelError(f"no joint of the description moves link '{link}'")
+        return cls(model, root_link, gaze_link, by_child[pan_link], by_child[tilt_link],
+                   min_distance_m)
+
     def gaze_pose(self, pan: float, tilt: float) -> np.ndarray:
         """4x4 pose of the gaze link in the root frame."""
         return self.model.transform(

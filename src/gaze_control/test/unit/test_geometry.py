@@ -80,3 +80,11 @@ def test_bad_targets_raise(kin, point, match):
 def test_joint_off_the_chain_is_refused(model):
     with pytest.raises(RobotModelError, match="not on the chain"):
         HeadKinematics(model, pan_joint="arm_left_1_joint")
+
+
+def test_head_joints_are_found_from_the_frame_names(model):
+    kin = HeadKinematics.from_links(model, "base_footprint", "head_1_link", "head_2_link",
+                                    "sellion_link")
+    assert (kin.pan.name, kin.tilt.name) == ("head_1_joint", "head_2_joint")
+    with pytest.raises(RobotModelError, match="no joint of the description moves link 'neck'"):
+        HeadKinematics.from_links(model, "base_footprint", "neck", "head_2_link", "sellion_link")

@@ -1,0 +1,135 @@
+"""The LookAt goal lifecycle on a simulated head: how each kind of goal ends."""
+
+import math
+
+import numpy as np
+import pytest
+
+from gaze_control.control import SimulatedHead
+from gaze_control.task import GoalSpec, LookAtTask, Status, TargetType, TaskConfig, validate_goal
+
+DT = 0.05
+
+
+def run_task(kin, controller, goal, target_of_t, max_s=10.0, preempt_at=None, head=None):
+    """Ticks the task until it ends; returns (outcome, head, feedback errors)."""
+    head = head or SimulatedHead(kin)
+    task = LookAtTask(goal, controller, TaskConfig(), start_s=0.0)
+    feedback = []
+    for k in range(1, int(max_s / DT)):
+        t = k * DT
+        if preempt_at is not None and t >= preempt_at:
+            return task.preempt(t), head, feedback
+        tick = task.tick(t, target_of_t(t), head.angles, DT)
+        feedback.append((tick.pan_error, tick.tilt_error))
+        if tick.command is not None:
+            head.command(tick.command)
+        head.advance(DT)
+        if tick.outcome is not None:
+            return tick.outcome, head, feedback
+    raise AssertionError("the task never ended")
+
+
+def point_goal(**kw):
+    return GoalSpec(target_type=TargetType.POINT, frame_id="base_footprint", **kw)
+
+
+def test_point_to_the_left_succeeds_within_tolerance(kin, controller):
+    target = np.array([1.0, 1.5, 1.3])
+    out, head, feedback = run_task(kin, controller, point_goal(timeout_s=5.0), lambda t: target)
+    assert out.status == Status.SUCCEEDED, out
+    assert max(abs(out.pan_error), abs(out.tilt_error)) < math.radians(2.0)
+    assert "looking at point" in out.message
+    assert 0.0 < out.duration_s < 5.0
+    assert head.pan > math.radians(50)
+    # feedback reports the shrinking error
+    assert abs(feedback[0][0]) > abs(feedback[-1][0])
+
+
+def test_target_behind_ends_out_of_range_at_the_limit(kin, controller):
+    out, head, _ = run_task(kin, controller, point_goal(timeout_s=5.0),
+                            lambda t: np.array([-2.0, 0.5, 1.5]))
+    assert out.status == Status.OUT_OF_RANGE, out
+    assert head.pan == pytest.approx(kin.pan.upper, abs=math.radians(1.5))
+    assert "beyond the pan limit 75.0 deg" in out.message
+    assert out.pan_error > math.radians(60)  # what is left to the target
+
+
+def test_unreachable_alignment_times_out(kin, controller):
+    # far to the right in 0.3 s: the head cannot get there at its velocity limit
+    out, _, _ = run_task(kin, controller, point_goal(timeout_s=0.3),
+                         lambda t: np.array([0.2, -2.0, 1.5]))
+    assert out.status == Status.TIMED_OUT, out
+    assert "after 0.3 s" in out.message and out.pan_error < -0.5
+
+
+def test_track_goal_keeps_looking_until_its_timeout(kin, controller):
+    # a walker passing 2 m in front at 1 m/s
+    def walker(t):
+        return np.array([2.0, -2.0 + 1.0 * t, 1.6])
+
+    out, head, feedback = run_task(kin, controller,
+                                   GoalSpec(TargetType.PERSON, "p1", track=True, timeout_s=3.0),
+                                   walker)
+    assert out.status == Status.SUCCEEDED, out
+    assert out.duration_s == pytest.approx(3.0, abs=DT)
+    assert "tracked person 'p1' for 3.0 s" in out.message
+    settled = [abs(e[0]) for e in feedback[20:]]
+    assert max(settled) < math.radians(2.0), math.degrees(max(settled))
+
+
+def test_track_goal_ends_by_preemption(kin, controller):
+    out, _, _ = run_task(kin, controller, GoalSpec(TargetType.PERSON, "p1", track=True),
+                         lambda t: np.array([2.0, 0.0, 1.6]), preempt_at=1.0)
+    assert out.status == Status.PREEMPTED and "preempted" in out.message
+    assert out.duration_s == pytest.approx(1.0)
+
+
+def test_target_unavailable_for_too_long_is_lost(kin, controller):
+    out, _, _ = run_task(kin, controller, GoalSpec(TargetType.PERSON, "p1", track=True),
+                         lambda t: np.array([2.0, 1.0, 1.6]) if t < 1.0 else None)
+    assert out.status == Status.TARGET_LOST, out
+    assert "lost person 'p1'" in out.message
+    assert out.duration_s == pytest.approx(1.0 + TaskConfig().lost_timeout_s, abs=2 * DT)
+
+
+def test_a_short_gap_in_the_target_is_bridged(kin, controller):
+    def flicker(t):
+        return None if 0.5 < t < 0.8 else np.array([2.0, 1.0, 1.6])
+
+    out, _, _ = run_task(kin, controller, point_goal(), flicker)
+    assert out.status == Status.SUCCEEDED, out
+
+
+def test_target_too_close_counts_as_unavailable(kin, controller):
+    eyes = kin.gaze_pose(0.0, 0.0)[:3, 3]
+    out, _, _ = run_task(kin, controller, point_goal(), lambda t: eyes + [0.01, 0, 0])
+    assert out.status == Status.TARGET_LOST and "closer than" in out.message
+
+
+@pytest.mark.parametrize("goal, match", [
+    (GoalSpec(7), "target_type 7 is not one of"),
+    (GoalSpec(TargetType.POINT, point=(math.nan, 0.0, 1.0)), "not finite"),
+    (GoalSpec(TargetType.PERSON, ""), "target_id is empty: a person goal"),
+    (GoalSpec(TargetType.GROUP, "  "), "a group goal"),
+    (GoalSpec(TargetType.POINT, timeout_s=-1.0), "timeout -1.0"),
+    (GoalSpec(TargetType.POINT, timeout_s=math.inf), "timeout inf"),
+])
+def test_malformed_goals_are_explained(goal, match):
+    reason = validate_goal(goal)
+    assert reason is not None and match in reason, reason
+
+
+def test_a_well_formed_goal_passes_validation():
+    assert validate_goal(GoalSpec(TargetType.GROUP, "g1", track=True, timeout_s=3.0)) is None
+    assert validate_goal(GoalSpec(TargetType.POINT, point=(1.0, 2.0, 1.0), frame_id="map")) is None
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(tolerance_rad=0.0), "tolerance_rad"),
+    (dict(settle_ticks=0), "settle_ticks"),
+    (dict(lost_timeout_s=math.nan), "lost_timeout_s"),
+])
+def test_bad_task_config_is_refused(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        TaskConfig(**kwargs)

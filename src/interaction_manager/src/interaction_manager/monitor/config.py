@@ -27,6 +27,9 @@ class MonitorConfig:
     max_utterances: int = 50  # utterances kept per conversation and for the robot
     max_overrides: int = 20  # override outcomes kept (newest first)
     call_timeout_s: float = 5.0  # how long an override waits for the manager's service
+    stale_after_s: float = 1.0  # a robot or gaze transform older than this is not drawn (s)
+    nav_goal_topic: str = "/social_mpc/goal"  # navigation goal (geometry_msgs/PoseStamped)
+    nav_path_topic: str = "/social_mpc/path"  # planned path (nav_msgs/Path); empty: no goal
 
     def __post_init__(self) -> None:
         def bad(name: str, allowed: str) -> ValueError:
@@ -41,10 +44,14 @@ class MonitorConfig:
             raise bad("port", "must be an integer in [0, 65535]")
         if not isinstance(self.token, str) or (self.token and len(self.token) < 8):
             raise bad("token", "must be empty (a random one) or a string of at least 8 characters")
-        for name in ("scene_rate_hz", "push_period_s", "keepalive_s", "call_timeout_s"):
+        for name in ("scene_rate_hz", "push_period_s", "keepalive_s", "call_timeout_s",
+                     "stale_after_s"):
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
                 raise bad(name, "must be a finite number > 0")
+        for name in ("nav_goal_topic", "nav_path_topic"):
+            if not isinstance(getattr(self, name), str) or not getattr(self, name):
+                raise bad(name, "must be a non-empty topic name")
         for name in ("max_explanations", "max_utterances", "max_overrides"):
             v = getattr(self, name)
             if not isinstance(v, int) or isinstance(v, bool) or v < 1:

@@ -1,0 +1,14 @@
+# The monitoring web application (nodes/monitor.py), loaded as ~ parameters of the monitor node.
+host: 127.0.0.1                  # interface to bind (default 127.0.0.1); 0.0.0.0 exposes it to the network
+port: 8090                       # TCP port (default 8090); 0 picks a free one
+token: ""                        # override token (default "": a random one, logged at start); >= 8 chars
+scene_rate_hz: 10.0              # robot, gaze and people sampling rate (Hz, default 10)
+push_period_s: 0.1               # server-sent events: at most one push per this period (s, default 0.1)
+keepalive_s: 10.0                # server-sent events: keepalive comment period (s, default 10)
+stale_after_s: 1.0               # robot/gaze transforms older than this are not drawn (s, default 1)
+max_explanations: 50             # interaction-state explanations kept, newest first (default 50)
+max_utterances: 50               # utterances kept per list (default 50)
+max_overrides: 20                # override outcomes kept, newest first (default 20)
+call_timeout_s: 5.0              # how long an override waits for the manager's services (s, default 5)
+nav_goal_topic: /social_mpc/goal # navigation goal, geometry_msgs/PoseStamped (default /social_mpc/goal)
+nav_path_topic: /social_mpc/path # navigation path, nav_msgs/Path (default /social_mpc/path)

@@ -48,8 +48,9 @@ transitions:
     action: {kind: stop_plan, plan: idle}
     outcomes: {succeeded: idle_stopped, failed: idle_stopped}
     explain: "${event.speaker} of group ${group_of(event.speaker)} called the robot: '${event.text}'"
-  - name: join
+  - name: join                       # waits for a running approach or guide to end
     inputs: [to_join, idle_stopped]
+    guard: "not any_plan_running('approach_and_greet', 'guide')"
     outputs: [watching]
     set: {interactions: "${interactions + 1}"}
     action: {kind: start_plan, plan: join_group, args: {group: "${candidate}"}, wait: true}
@@ -65,8 +66,9 @@ transitions:
     action: {kind: stop_plan, plan: idle}
     outcomes: {succeeded: idle_stopped, failed: idle_stopped}
     explain: "${event.speaker} asked for the ${event.place}: '${event.text}'"
-  - name: guide_person
+  - name: guide_person               # waits for a running approach or join to end
     inputs: [to_guide, idle_stopped]
+    guard: "not any_plan_running('approach_and_greet', 'join_group')"
     outputs: [watching]
     set: {interactions: "${interactions + 1}"}
     action:

@@ -12,7 +12,7 @@ serves the built-in actions itself (``wait``, ``start_plan``, ``stop_plan``) and
 from __future__ import annotations
 
 import queue
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -61,6 +61,25 @@ class PlanView:
     missing_capabilities: list[str] = field(default_factory=list)
 
 
+class _PlanStates(Mapping[str, str]):
+    """A live read-only view plan name -> state of the runs (the ``plans`` fact)."""
+
+    def __init__(self, runs: Mapping[str, PlanRun]) -> None:
+        self._runs = runs
+
+    def __getitem__(self, name: str) -> str:
+        return self._runs[name].state
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._runs)
+
+    def __len__(self) -> int:
+        return len(self._runs)
+
+    def __deepcopy__(self, memo: dict) -> dict[str, str]:
+        return dict(self)
+
+
 class _RunPort:
     """The ActionPort of one run: built-ins to the manager, behaviours to the BehaviourPort."""
 
@@ -89,6 +108,8 @@ class PlanManager:
         self._children: dict[str, tuple[str, str]] = {}  # child plan -> (parent plan, request id)
         self._outputs: list[tuple[str, str, Any]] = []
         self._now = 0.0
+        self._started_plans = False
+        self._states = _PlanStates(self.runs)  # live: a plan started in this step is seen at once
 
     # -- control ------------------------------------------------------------------------------
     def start(self, name: str, args: Mapping[str, Any] | None = None, now: float | None = None) -> PlanRun:
@@ -100,6 +121,7 @@ class PlanManager:
             raise PlanError(f"plan {name!r} is already running (stop it first)")
         run = PlanRun(self.library[name], dict(args or {}), now, self._port, self._facts)
         self.runs[name] = run
+        self._started_plans = True
         return run
 
     def stop(self, name: str, now: float | None = None, reason: str = "stopped on request") -> bool:
@@ -147,20 +169,20 @@ class PlanManager:
             if now >= deadline:
                 del self._waits[rid]
                 self.deliver(plan, rid, ActionOutcome("succeeded"))
-        for _ in range(10):  # a step may start children whose actions end at once
+        for _ in range(10):  # a step may start children, or actions that end at once
+            self._started_plans = False
             while not self._done.empty():
                 plan, rid, outcome = self._done.get()
                 if plan in self.runs:
                     self.runs[plan].deliver(rid, outcome)
-            statuses = {n: r.state for n, r in self.runs.items()}
             for run in list(self.runs.values()):
                 if run.state == RUNNING:
-                    run.kb.update({**self._facts, "plans": statuses})
+                    run.kb.update({**self._facts, "plans": self._states})
                     run.step(now)
                     self._outputs += [(run.net.name, k, v) for k, v in run.drain_outputs()]
                     if run.state != RUNNING:
                         self._ended(run)
-            if self._done.empty():
+            if self._done.empty() and not self._started_plans:
                 break
 
     def drain_outputs(self) -> list[tuple[str, str, Any]]:

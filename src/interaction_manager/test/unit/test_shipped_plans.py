@@ -1,0 +1,210 @@
+"""Each shipped plan on a simulated event sequence, with stub action outcomes."""
+
+from __future__ import annotations
+
+import pytest
+
+from interaction_manager.executor import Event
+from interaction_manager.manager import PlanManager
+from interaction_manager.testing import StubBehaviours
+
+PLACES = {"reception_desk": [2.5, 2.9, 1.57], "entrance": [3.2, 0.0, 0.0]}
+
+
+def person(distance=1.5, present=True, group="", reason="facing the robot within 2.5 m for 2 s"):
+    return {"present": present, "distance": distance, "group": group, "reason": reason}
+
+
+class World:
+    """A manager over the shipped plans, a stub behaviour port and a clock."""
+
+    def __init__(self, library, **stub) -> None:
+        self.stub = StubBehaviours(**stub)
+        self.m = PlanManager(library, self.stub)
+        self.t = 0.0
+        self.m.update_facts({"places": PLACES, "people": {}, "groups": {}})
+
+    def people(self, **people) -> None:
+        groups: dict[str, list[str]] = {}
+        for pid, f in people.items():
+            if f.get("group"):
+                groups.setdefault(f["group"], []).append(pid)
+        self.m.update_facts({"people": people, "groups": groups})
+
+    def step(self, dt=0.1, n=1) -> None:
+        for _ in range(n):
+            self.t += dt
+            self.m.step(self.t)
+
+    def state(self, name) -> str:
+        return self.m.view(name).state
+
+
+def test_approach_and_greet_runs_look_and_wave_concurrently(library):
+    w = World(library, auto={"say": "succeeded"})
+    w.people(p7=person(1.2))
+    w.m.start("approach_and_greet", {"target": "p7"}, now=0.0)
+    w.step()
+    (nav,) = w.stub.started
+    assert (nav.kind, nav.params["target_id"], nav.params["mode"]) == ("navigate", "p7", "join")
+    assert nav.explanation == "approaching person p7: facing the robot within 2.5 m for 2 s"
+    w.stub.finish("navigate")
+    w.step()
+    assert sorted(w.stub.running_kinds()) == ["gesture", "look_at"]  # concurrently
+    w.stub.finish("gesture")
+    w.step()
+    assert w.state("approach_and_greet") == "running"  # waits for the look too (join)
+    w.stub.finish("look_at", "timed_out")  # best effort: the greeting goes on
+    w.step()
+    assert w.stub.kinds()[-1] == "say"
+    assert w.stub.started[-1].params == {"text": "Hello! I am ARI. How can I help you?", "to": "p7"}
+    assert w.state("approach_and_greet") == "succeeded"
+
+
+def test_approach_ends_cleanly_when_the_person_leaves(library):
+    w = World(library)
+    w.people(p7=person())
+    w.m.start("approach_and_greet", {"target": "p7"}, now=0.0)
+    w.step()
+    w.people()
+    w.m.post_event(Event("person_left", {"person": "p7"}))
+    w.step()
+    view = w.m.view("approach_and_greet")
+    assert view.state == "failed" and view.message == "reached lost: person p7 left; interaction ended"
+    assert w.stub.cancelled == [w.stub.started[0].request_id]  # the navigation was cancelled
+
+
+def test_approach_fails_when_navigation_is_missing(library):
+    w = World(library, absent={"/behaviour/navigate"})
+    w.people(p7=person())
+    w.m.start("approach_and_greet", {"target": "p7"}, now=0.0)
+    w.step()
+    view = w.m.view("approach_and_greet")
+    assert view.state == "failed"
+    assert "navigate of transition 'approach' unavailable: capability /behaviour/navigate" in view.message
+
+
+def test_approach_of_an_absent_person_fails_at_once(library):
+    w = World(library)
+    w.m.start("approach_and_greet", {"target": "ghost"}, now=0.0)
+    w.step()
+    assert w.m.view("approach_and_greet").message == "reached failed: person ghost is not present"
+    assert w.stub.started == []
+
+
+def test_join_group(library):
+    w = World(library, auto={"say": "succeeded", "look_at": "succeeded"})
+    w.people(p2=person(2.0, group="g1"), p3=person(2.5, group="g1"))
+    w.m.start("join_group", {"group": "g1"}, now=0.0)
+    w.step()
+    (nav,) = w.stub.started
+    assert (nav.params["target_type"], nav.params["target_id"]) == ("group", "g1")
+    assert nav.explanation == "joining group g1 (2 people: ['p2', 'p3'])"
+    w.stub.finish("navigate")
+    w.step()
+    assert w.stub.kinds() == ["navigate", "look_at", "say"]
+    assert w.state("join_group") == "succeeded"
+
+
+def test_guide_checks_that_the_person_follows(library):
+    w = World(library, auto={"say": "succeeded"})
+    w.people(p7=person(1.0))
+    w.m.start("guide", {"person": "p7", "place": "reception_desk"}, now=0.0)
+    w.step()
+    assert w.stub.started[0].params["text"] == "Please follow me to the reception desk."
+    nav = w.stub.started[1]
+    assert (nav.kind, nav.params["mode"], nav.params["pose"]) == ("navigate", "guide", [2.5, 2.9, 1.57])
+    w.people(p7=person(4.0))  # falls behind
+    w.step()
+    assert w.stub.started[-1].params["text"] == "Please follow me."
+    assert w.m.view("guide").marking == {"lagging": 1}
+    w.people(p7=person(2.0))  # catches up
+    w.step()
+    assert w.m.view("guide").marking == {"guiding": 1}
+    w.stub.finish("navigate")
+    w.step()
+    assert w.stub.started[-1].params["text"] == "Here is the reception desk."
+    assert w.state("guide") == "succeeded"
+
+
+def test_guide_gives_up_when_the_person_does_not_follow(library):
+    w = World(library, auto={"say": "succeeded"})
+    w.people(p7=person(1.0))
+    w.m.start("guide", {"person": "p7", "place": "reception_desk", "give_up_s": 5.0}, now=0.0)
+    w.step()
+    w.people(p7=person(6.0))
+    w.step(1.0, n=4)
+    assert w.state("guide") == "running"
+    w.step(1.0, n=2)
+    view = w.m.view("guide")
+    assert view.state == "failed" and view.message == "reached failed: person p7 did not follow for 5.0 s"
+    assert len(w.stub.cancelled) == 1  # the navigation was cancelled: the robot stops
+
+
+def test_guide_to_an_unknown_place(library):
+    w = World(library)
+    w.people(p7=person())
+    w.m.start("guide", {"person": "p7", "place": "moon"}, now=0.0)
+    w.step()
+    assert w.m.view("guide").message.startswith("reached failed: no place named 'moon' in the world")
+
+
+def test_idle_glances_and_makes_alive_gestures(library):
+    w = World(library, auto={"look_at": "succeeded", "gesture": "failed"})
+    w.m.start("idle", {"period_s": 2.0}, now=0.0)
+    w.step(0.5, n=3)
+    assert w.stub.kinds() == []
+    w.step(0.5, n=1)  # 2 s
+    assert w.stub.kinds() == ["look_at"]
+    w.step(0.5, n=4)  # + 1 s look ahead, + 1 s alive gesture
+    assert w.stub.kinds() == ["look_at", "look_at", "gesture"]
+    assert w.stub.started[-1].params["name"] == "alive_1"
+    w.step(0.5, n=4)  # a failed gesture does not end idle; the cycle goes on
+    assert w.stub.kinds()[-1] == "look_at" and w.state("idle") == "running"
+
+
+def test_warmup_supervises_the_interactions(library):
+    """Start-up -> idle; wants_to_interact -> approach_and_greet; a call -> join_group, queued
+    until the approach ends; a guide request -> guide; back to idle in between."""
+    w = World(library, auto={"say": "succeeded", "look_at": "succeeded", "gesture": "succeeded"})
+    w.m.start("warmup", now=0.0)
+    w.step()
+    assert w.state("idle") == "running"
+    w.people(p7=person(1.2), p2=person(2.0, group="g1"), p3=person(2.2, group="g1"))
+    w.m.post_event(Event("wants_to_interact", {"person": "p7", "reason": "facing"}))
+    w.step()
+    assert w.state("idle") == "stopped" and w.state("approach_and_greet") == "running"
+    assert w.m.view("warmup").explanation == "approaching person p7: facing the robot within 2.5 m for 2 s"
+    w.m.post_event(Event("intent", {"intent": "call_robot", "speaker": "p2", "text": "come here"}))
+    w.step()
+    assert w.state("join_group") == "idle"  # waits for the approach to end
+    w.stub.finish("navigate")  # the approach's navigation
+    w.step()
+    assert w.state("approach_and_greet") == "succeeded"
+    assert w.state("join_group") == "running" and w.state("idle") == "stopped"
+    w.stub.finish("navigate")  # the group's
+    w.step()
+    assert w.state("join_group") == "succeeded" and w.state("idle") == "running"
+    w.m.post_event(Event("intent", {"intent": "guide_request", "speaker": "p7", "text": "where is the "
+                                    "reception desk?", "place": "reception_desk"}))
+    w.step()
+    assert w.state("guide") == "running" and w.m.view("guide").args["place"] == "reception_desk"
+    w.stub.finish("navigate")
+    w.step()
+    assert w.state("guide") == "succeeded" and w.state("idle") == "running"
+    assert w.m.runs["warmup"].kb["interactions"] == 3
+    w.m.post_event(Event("shutdown"))
+    w.step()
+    assert w.state("warmup") == "succeeded"
+
+
+@pytest.mark.parametrize("intent", [{"intent": "guide_request", "place": "moon"}, {"intent": "call_robot"}])
+def test_warmup_ignores_requests_it_cannot_serve(library, intent):
+    w = World(library)
+    w.people(p9=person(2.0))  # p9 is in no group
+    w.m.start("warmup", now=0.0)
+    w.step()
+    w.m.post_event(Event("intent", {"speaker": "p9", "text": "...", **intent}))
+    w.step()
+    assert w.state("guide") == "idle" and w.state("join_group") == "idle"
+    assert w.state("idle") == "running"

@@ -1,0 +1,3 @@
+# A group of people (F-formation), in SocialState.
+string id
+string[] members            # person ids

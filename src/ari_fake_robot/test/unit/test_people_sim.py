@@ -218,3 +218,11 @@ def test_bad_parameters_name_the_field(section, key, value, match):
 def test_unknown_section_is_refused():
     with pytest.raises(ValueError, match="unknown section.*simulation"):
         PeopleConfig.from_params({"simulation": {}})
+
+
+def test_shipped_people_yaml_holds_the_documented_defaults():
+    import pathlib
+
+    import yaml
+    path = pathlib.Path(__file__).resolve().parents[2] / "config" / "people.yaml"
+    assert PeopleConfig.from_params(yaml.safe_load(path.read_text())) == PeopleConfig()

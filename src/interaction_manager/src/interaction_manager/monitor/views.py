@@ -38,7 +38,7 @@ def map_view(width: int, height: int, resolution_m: float, origin_xy_yaw: Sequen
     if not (_finite(resolution_m, *origin_xy_yaw) and resolution_m > 0):
         raise ValueError(f"map: bad resolution {resolution_m!r} or origin {origin_xy_yaw!r}")
     coded = np.where(cells < 0, 2, np.where(cells >= 50, 1, 0)).astype(np.uint8)
-    return {"width": int(width), "height": int(height), "resolution_m": float(resolution_m),
+    return {"width": int(width), "height": int(height), "resolution_m": _r(resolution_m, 6),
             "origin": [_r(v, 4) for v in origin_xy_yaw],
             "cells": base64.b64encode(coded.tobytes()).decode("ascii")}
 

@@ -14,7 +14,7 @@ play_motion:
                arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, arm_right_4_joint, arm_right_5_joint]
       points:
         - {time_from_start: 0.0, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, -0.2, 0.11, 0.04, 0.40, 0.0]}
-      meta: {name: Rest, usage: Position, description: Both arms down along the body (played on cancel)}
+      meta: {name: Rest, usage: Position, description: "Both arms down along the body (played on cancel)"}
     wave:
       joints: [arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, arm_right_4_joint, arm_right_5_joint]
       points:
@@ -26,7 +26,7 @@ play_motion:
         - {time_from_start: 4.7, positions: [-0.2, 1.55, 1.80, 0.90, 0.0]}
         - {time_from_start: 5.5, positions: [-0.2, 1.55, 1.80, 0.45, 0.0]}
         - {time_from_start: 7.3, positions: [-0.2, 0.11, 0.04, 0.40, 0.0]}
-      meta: {name: Wave, usage: Greeting, description: Raise the right arm and wave the forearm three times}
+      meta: {name: Wave, usage: Greeting, description: "Raise the right arm and wave the forearm three times"}
     bow:
       joints: [arm_left_1_joint, arm_left_2_joint, arm_left_3_joint, arm_left_4_joint, arm_left_5_joint,
                arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, arm_right_4_joint, arm_right_5_joint,
@@ -36,7 +36,7 @@ play_motion:
         - {time_from_start: 1.5, positions: [-0.45, 0.11, 0.04, 0.30, 0.0, -0.45, 0.11, 0.04, 0.30, 0.0, 0.0, 0.35]}
         - {time_from_start: 2.5, positions: [-0.45, 0.11, 0.04, 0.30, 0.0, -0.45, 0.11, 0.04, 0.30, 0.0, 0.0, 0.35]}
         - {time_from_start: 4.0, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, -0.2, 0.11, 0.04, 0.40, 0.0, 0.0, 0.0]}
-      meta: {name: Bow, usage: Greeting, description: The head inclines and both arms go backward, then back up}
+      meta: {name: Bow, usage: Greeting, description: "The head inclines and both arms go backward, then back up"}
     nod:
       joints: [head_1_joint, head_2_joint]
       points:
@@ -45,7 +45,7 @@ play_motion:
         - {time_from_start: 0.9, positions: [0.0, -0.05]}
         - {time_from_start: 1.4, positions: [0.0, 0.20]}
         - {time_from_start: 2.0, positions: [0.0, 0.0]}
-      meta: {name: Nod, usage: Feedback, description: Nod the head twice (yes)}
+      meta: {name: Nod, usage: Feedback, description: "Nod the head twice (yes)"}
     handshake_right:
       joints: [arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, arm_right_4_joint, arm_right_5_joint]
       points:
@@ -56,7 +56,7 @@ play_motion:
         - {time_from_start: 3.8, positions: [0.6, 0.25, 0.10, 1.10, 0.0]}
         - {time_from_start: 4.4, positions: [0.6, 0.25, 0.10, 1.30, 0.0]}
         - {time_from_start: 6.4, positions: [-0.2, 0.11, 0.04, 0.40, 0.0]}
-      meta: {name: Handshake right, usage: Greeting, description: Offer the right hand forward and shake it}
+      meta: {name: Handshake right, usage: Greeting, description: "Offer the right hand forward and shake it"}
     handshake_left:
       joints: [arm_left_1_joint, arm_left_2_joint, arm_left_3_joint, arm_left_4_joint, arm_left_5_joint]
       points:
@@ -67,7 +67,7 @@ play_motion:
         - {time_from_start: 3.8, positions: [0.6, 0.25, 0.10, 1.10, 0.0]}
         - {time_from_start: 4.4, positions: [0.6, 0.25, 0.10, 1.30, 0.0]}
         - {time_from_start: 6.4, positions: [-0.2, 0.11, 0.04, 0.40, 0.0]}
-      meta: {name: Handshake left, usage: Greeting, description: Offer the left hand forward and shake it}
+      meta: {name: Handshake left, usage: Greeting, description: "Offer the left hand forward and shake it"}
     point_right:
       joints: [arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, arm_right_4_joint, arm_right_5_joint,
                head_1_joint, head_2_joint]
@@ -76,7 +76,7 @@ play_motion:
         - {time_from_start: 2.0, positions: [0.55, 0.20, 1.05, 0.25, 0.0, -0.52, 0.09]}
         - {time_from_start: 3.5, positions: [0.55, 0.20, 1.05, 0.25, 0.0, -0.52, 0.09]}
         - {time_from_start: 5.0, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, 0.0, 0.0]}
-      meta: {name: Point right, usage: Deixis, description: Point to the right with the right arm and look there (or at a target)}
+      meta: {name: Point right, usage: Deixis, description: "Point to the right with the right arm and look there (or at a target)"}
     point_left:
       joints: [arm_left_1_joint, arm_left_2_joint, arm_left_3_joint, arm_left_4_joint, arm_left_5_joint,
                head_1_joint, head_2_joint]
@@ -85,7 +85,7 @@ play_motion:
         - {time_from_start: 2.0, positions: [0.55, 0.20, 1.05, 0.25, 0.0, 0.52, 0.09]}
         - {time_from_start: 3.5, positions: [0.55, 0.20, 1.05, 0.25, 0.0, 0.52, 0.09]}
         - {time_from_start: 5.0, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, 0.0, 0.0]}
-      meta: {name: Point left, usage: Deixis, description: Point to the left with the left arm and look there (or at a target)}
+      meta: {name: Point left, usage: Deixis, description: "Point to the left with the left arm and look there (or at a target)"}
     look_around:
       joints: [head_1_joint, head_2_joint]
       points:
@@ -93,7 +93,7 @@ play_motion:
         - {time_from_start: 1.5, positions: [-0.9, 0.1]}
         - {time_from_start: 4.5, positions: [0.9, 0.1]}
         - {time_from_start: 6.0, positions: [0.0, 0.0]}
-      meta: {name: Look around, usage: Idle, description: The head turns right, then left, then back}
+      meta: {name: Look around, usage: Idle, description: "The head turns right, then left, then back"}
     alive_1:
       joints: [arm_left_1_joint, arm_left_2_joint, arm_left_3_joint, arm_left_4_joint, arm_left_5_joint,
                arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, arm_right_4_joint, arm_right_5_joint]
@@ -101,7 +101,7 @@ play_motion:
         - {time_from_start: 0.0, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, -0.2, 0.11, 0.04, 0.40, 0.0]}
         - {time_from_start: 1.5, positions: [-0.28, 0.14, 0.10, 0.50, 0.0, -0.28, 0.14, 0.10, 0.50, 0.0]}
         - {time_from_start: 3.0, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, -0.2, 0.11, 0.04, 0.40, 0.0]}
-      meta: {name: Alive 1, usage: Idle, description: Both arms breathe slightly outward and back}
+      meta: {name: Alive 1, usage: Idle, description: "Both arms breathe slightly outward and back"}
     alive_2:
       joints: [arm_left_1_joint, arm_left_2_joint, arm_left_3_joint, arm_left_4_joint, arm_left_5_joint,
                arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, arm_right_4_joint, arm_right_5_joint]
@@ -109,7 +109,7 @@ play_motion:
         - {time_from_start: 0.0, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, -0.2, 0.11, 0.04, 0.40, 0.0]}
         - {time_from_start: 1.2, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, 0.05, 0.11, 0.03, 0.25, 0.0]}
         - {time_from_start: 2.5, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, -0.2, 0.11, 0.04, 0.40, 0.0]}
-      meta: {name: Alive 2, usage: Idle, description: The right arm swings a little forward}
+      meta: {name: Alive 2, usage: Idle, description: "The right arm swings a little forward"}
     alive_3:
       joints: [arm_left_1_joint, arm_left_2_joint, arm_left_3_joint, arm_left_4_joint, arm_left_5_joint,
                arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, arm_right_4_joint, arm_right_5_joint]
@@ -117,7 +117,7 @@ play_motion:
         - {time_from_start: 0.0, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, -0.2, 0.11, 0.04, 0.40, 0.0]}
         - {time_from_start: 1.2, positions: [0.05, 0.11, 0.03, 0.25, 0.0, -0.2, 0.11, 0.04, 0.40, 0.0]}
         - {time_from_start: 2.5, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, -0.2, 0.11, 0.04, 0.40, 0.0]}
-      meta: {name: Alive 3, usage: Idle, description: The left arm swings a little forward}
+      meta: {name: Alive 3, usage: Idle, description: "The left arm swings a little forward"}
     alive_4:
       joints: [arm_left_1_joint, arm_left_2_joint, arm_left_3_joint, arm_left_4_joint, arm_left_5_joint,
                arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, arm_right_4_joint, arm_right_5_joint]
@@ -126,7 +126,7 @@ play_motion:
         - {time_from_start: 1.0, positions: [0.0, 0.11, 0.04, 0.30, 0.0, -0.35, 0.11, 0.04, 0.45, 0.0]}
         - {time_from_start: 2.0, positions: [-0.35, 0.11, 0.04, 0.45, 0.0, 0.0, 0.11, 0.04, 0.30, 0.0]}
         - {time_from_start: 3.0, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, -0.2, 0.11, 0.04, 0.40, 0.0]}
-      meta: {name: Alive 4, usage: Idle, description: The arms swing gently in opposition, as in walking}
+      meta: {name: Alive 4, usage: Idle, description: "The arms swing gently in opposition, as in walking"}
     alive_5:
       joints: [arm_left_1_joint, arm_left_2_joint, arm_left_3_joint, arm_left_4_joint, arm_left_5_joint,
                arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, arm_right_4_joint, arm_right_5_joint]
@@ -134,4 +134,4 @@ play_motion:
         - {time_from_start: 0.0, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, -0.2, 0.11, 0.04, 0.40, 0.0]}
         - {time_from_start: 1.5, positions: [-0.1, 0.15, 0.35, 0.60, 0.0, -0.1, 0.15, 0.35, 0.60, 0.0]}
         - {time_from_start: 3.0, positions: [-0.2, 0.11, 0.04, 0.40, 0.0, -0.2, 0.11, 0.04, 0.40, 0.0]}
-      meta: {name: Alive 5, usage: Idle, description: The forearms turn inward and rise a little, as if at ease}
+      meta: {name: Alive 5, usage: Idle, description: "The forearms turn inward and rise a little, as if at ease"}

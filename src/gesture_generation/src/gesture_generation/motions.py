@@ -109,6 +109,9 @@ def parse_motion(name: str, data: Any) -> Motion:
     meta = data.get("meta") or {}
     if not isinstance(meta, Mapping):
         raise MotionError(f"{where}: meta must be a dictionary (name, usage, description)")
+    bad_meta = [k for k, v in meta.items() if not isinstance(v, (str, int, float))]
+    if bad_meta:
+        raise MotionError(f"{where}: meta {bad_meta[0]!r} has no text value (unquoted comma?)")
     return Motion(
         name=name,
         joints=tuple(joints),

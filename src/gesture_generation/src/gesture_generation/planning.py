@@ -185,8 +185,10 @@ class Tracker:
         grid = np.arange(self._tau, now + 1e-9, tol.progress_step_s)
         if len(grid) == 0 or grid[-1] < now:
             grid = np.append(grid, now)
-        errors = [float(np.max(np.abs(plan.sample(t) - actual))) for t in grid]
-        self._tau = float(grid[int(np.argmin(errors))])
+        errors = np.array([float(np.max(np.abs(plan.sample(t) - actual))) for t in grid])
+        # the latest of the near-best matches: a motion that repeats itself (a wave) has several
+        close = np.flatnonzero(errors <= errors.min() + 0.5 * tol.goal_rad)
+        self._tau = float(grid[close[-1]])
         progress = self._tau / plan.duration_s if plan.duration_s > 0 else 1.0
         deviation = np.abs(plan.sample(now) - actual)
         worst = int(np.argmax(deviation))

@@ -51,6 +51,7 @@ def test_good_motion_parses(model) -> None:
      r"point 2: time_from_start 0.5 s is not after point 1's 1.0 s"),
     (bad(points=[{"time_from_start": -1, "positions": [0, 0]}]), r"point 1: .* is negative"),
     ("not a dict", r"motion 'm': expected a dictionary"),
+    (bad(meta={"name": "x", "then back": None}), r"meta 'then back' has no text value"),
 ])
 def test_malformed_motion_errors(data, match) -> None:
     with pytest.raises(MotionError, match=match):

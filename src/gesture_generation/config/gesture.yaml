@@ -1,0 +1,24 @@
+# Parameters of the gesture server (node gesture_server, private namespace). Units in the names.
+motions_param: /play_motion/motions   # where motions are read, per goal (play_motion's place); default /play_motion/motions
+controllers:                          # controller name -> prefix of its joints in the URDF; commands go to /<name>/command
+  arm_left_controller: arm_left_
+  arm_right_controller: arm_right_
+  head_controller: head_
+busy_policy: preempt                  # a goal while another plays: preempt (default) it, or reject (CONTROLLER_BUSY)
+rest_motion: rest                     # motion played on cancel to bring the arms back; default rest
+approach_speed_radps: 0.5             # speed of the approach from the current state to a first point at t=0 (rad/s); default 0.5 (play_motion's)
+approach_min_s: 0.5                   # shortest approach (s); default 0.5
+goal_tolerance_rad: 0.05              # every joint within this of the last point = goal reached (rad); default 0.05
+path_tolerance_rad: 0.6               # abort with GOAL_NOT_REACHED if a joint is further off the trajectory (rad); 0 = off; default 0.6
+goal_time_tolerance_s: 1.5            # time after the trajectory's end to reach the goal (s); default 1.5
+joint_state_timeout_s: 0.5            # a joint not on /joint_states for longer is stale: the goal aborts (s); default 0.5
+rate_hz: 20.0                         # tracking and feedback rate (Hz); default 20
+tf_timeout_s: 0.5                     # wait for a target's transform (s); default 0.5
+person_frame_prefix: person_          # TF frame of a ROS4HRI person: <prefix><id>; default person_
+person_target_height_m: 1.2           # height above the floor aimed at for a person (m); default 1.2
+pointing:                             # pointing motions -> the link that points (the line from the shoulder to it)
+  point_right: hand_right_link
+  point_left: hand_left_link
+point_hold_s: 2.0                     # how long a pointing gesture with a target holds (s); default 2.0
+point_speed_radps: 0.8                # speed of the return from an aimed pointing pose (rad/s); default 0.8
+look_at_topic: /robot_face/look_at    # the eyes look at a gesture's target here; default /robot_face/look_at

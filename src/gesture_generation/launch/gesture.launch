@@ -1,0 +1,13 @@
+<!-- The gesture library (as /play_motion/motions) and the gesture server.
+     roslaunch gesture_generation gesture.launch [busy_policy:=reject] [motions:=FILE] -->
+<launch>
+  <arg name="motions" default="$(find gesture_generation)/config/motions.yaml"
+       doc="play_motion YAML file (play_motion: motions: ...) loaded at the root namespace"/>
+  <arg name="busy_policy" default="preempt" doc="preempt | reject (CONTROLLER_BUSY)"/>
+  <rosparam command="load" file="$(arg motions)"/>
+  <node pkg="gesture_generation" type="gesture_server.py" name="gesture_server" output="screen"
+        required="false">
+    <rosparam command="load" file="$(find gesture_generation)/config/gesture.yaml"/>
+    <param name="busy_policy" value="$(arg busy_policy)"/>
+  </node>
+</launch>

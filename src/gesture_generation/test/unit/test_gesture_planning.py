@@ -77,7 +77,7 @@ def test_tracker_follows_progress_and_succeeds(model) -> None:
 
 
 def test_tracker_progress_stalls_when_the_robot_does_not_move(model) -> None:
-    plan = plan_motion(NOD, {"head_1_joint": 0.0, "head_2_joint": 0.0}, model)
+    plan = plan_motion(NOD, {"head_1_joint": 0.5, "head_2_joint": 0.0}, model)
     tracker = Tracker(plan, TrackingTolerances(path_rad=0.0))
     start = plan.positions[0]
     status = tracker.update(1.0, start)

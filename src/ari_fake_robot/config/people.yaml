@@ -35,6 +35,7 @@ perception:                       # what the head camera sees
   yaw_noise_rad: 0.0              # std of Gaussian noise on the detected heading (rad)
   dropout_prob: 0.0               # probability of missing a visible person in one cycle, in [0, 1)
   track_timeout_s: 0.5            # a track undetected for longer is lost; the next detection gets new body/face/voice ids (s)
+  occlusion_margin_m: 0.4         # walls/furniture hide people (line of sight), except within this of the person, e.g. a chair (m)
 publisher:                        # REP-155 frames and speech
   body_height_standing_m: 0.95    # body_<id> frame (mid-hips) above the floor, standing (m)
   body_height_sitting_m: 0.55     # ... sitting (m)

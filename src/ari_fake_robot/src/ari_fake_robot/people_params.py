@@ -106,6 +106,7 @@ class PerceptionParams:
     yaw_noise_rad: float = 0.0        # std of Gaussian noise on the heading
     dropout_prob: float = 0.0         # probability of missing a visible person in a cycle
     track_timeout_s: float = 0.5      # a track unseen for longer is lost (new ids next time)
+    occlusion_margin_m: float = 0.4   # line of sight is not checked this close to the person
 
     def __post_init__(self) -> None:
         o = "people.perception"
@@ -118,6 +119,7 @@ class PerceptionParams:
         if self.dropout_prob >= 1.0:
             raise ValueError(f"{o}.dropout_prob: {self.dropout_prob!r} must be < 1")
         _check(o, "track_timeout_s", self.track_timeout_s, lo=0.0)
+        _check(o, "occlusion_margin_m", self.occlusion_margin_m, lo=0.0)
 
     @classmethod
     def from_params(cls, data: Mapping[str, Any] | None) -> PerceptionParams:

@@ -231,7 +231,8 @@ class PeopleSimulation:
             self._group_has_centre[gi] = True
         c = self._group_centre[gi]
         n = len(members)
-        radius = max(self.params.group_min_radius_m, self.params.group_spacing_m * n / (2 * math.pi))
+        p = self.params
+        radius = max(p.group_min_radius_m, p.group_spacing_m * n / (2 * math.pi))
         rel = self.pos[members] - c
         ang = np.arctan2(rel[:, 1], rel[:, 0])
         order = np.argsort(ang)
@@ -317,7 +318,8 @@ class PeopleSimulation:
             return
         to_goal = self.goal[idx] - pos
         dist = np.linalg.norm(to_goal, axis=1)
-        e = np.divide(to_goal, dist[:, None], out=np.zeros_like(to_goal), where=dist[:, None] > 1e-9)
+        e = np.divide(to_goal, dist[:, None], out=np.zeros_like(to_goal),
+                      where=dist[:, None] > 1e-9)
         last_leg = np.array([self.mode[i] == GATHER or self._is_last_leg(i) for i in idx])
         v0 = self.speed[idx] * np.where(last_leg, np.clip(dist / p.slowdown_radius_m, 0, 1), 1.0)
         force = (e * v0[:, None] - vel) / p.relaxation_time_s

@@ -1,8 +1,8 @@
 """What the robot perceives of the simulated people (ROS-free).
 
-A person is detected when within [range_min_m, range_max_m] of the head camera and within its
-horizontal field of view, unless a random dropout (probability `dropout_prob` per cycle) hides
-them. Detections carry optional Gaussian noise on position and heading. Detections feed tracks:
+A person is detected when within [range_min_m, range_max_m] of the head camera, within its
+horizontal field of view and (given the world's occupancy grid) not hidden behind a wall or
+furniture, unless a random dropout (probability `dropout_prob` per cycle) hides them. Detections carry optional Gaussian noise on position and heading. Detections feed tracks:
 
 - a track keeps its ids (person id = the world's id, recognised; body/face/voice ids = per track)
   while detections keep coming, and coasts on its last detection through gaps shorter than
@@ -12,7 +12,7 @@ them. Detections carry optional Gaussian noise on position and heading. Detectio
   face/body tracker would.
 
 Example:
-    perception = Perception(PerceptionParams(), np.random.default_rng(0))
+    perception = Perception(PerceptionParams(), np.random.default_rng(0), world.occupancy())
     obs = perception.observe(t_s, (cam_x, cam_y, cam_yaw), sim.ground_truth())
 """
 
@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from spring_common.people import Posture, wrap_angle
@@ -51,9 +52,11 @@ class Perception:
     """Tracks of the people the head camera sees; see the module docstring."""
 
     def __init__(self, params: PerceptionParams | None = None,
-                 rng: np.random.Generator | None = None) -> None:
+                 rng: np.random.Generator | None = None, occupancy: Any | None = None) -> None:
+        """`occupancy`: a spring_common.world.OccupancyGrid for line of sight (None: no walls)."""
         self.params = params or PerceptionParams()
         self.rng = rng if rng is not None else np.random.default_rng()
+        self.occupancy = occupancy
         self._tracks: dict[str, Observation] = {}
         self._track_count: dict[str, int] = {}
 
@@ -65,7 +68,31 @@ class Perception:
         r = np.linalg.norm(rel, axis=1)
         bearing = wrap_angle(np.arctan2(rel[:, 1], rel[:, 0]) - cyaw)
         p = self.params
-        return (r >= p.range_min_m) & (r <= p.range_max_m) & (np.abs(bearing) <= p.fov_rad / 2)
+        seen = (r >= p.range_min_m) & (r <= p.range_max_m) & (np.abs(bearing) <= p.fov_rad / 2)
+        if self.occupancy is not None and seen.any():
+            seen[seen] = self.line_of_sight((cx, cy), xy[seen])
+        return seen
+
+    def line_of_sight(self, origin_xy: Sequence[float], xy: np.ndarray) -> np.ndarray:
+        """(N,) bool: no occupied cell on the segments from origin to each point (N, 2).
+
+        Samples every half cell; cells outside the grid count as free (the camera may see out
+        of a door). The last `occlusion_margin_m` before the person are not checked, so a
+        person leaning on a wall or a desk stays visible.
+        """
+        grid = self.occupancy
+        o = np.asarray(origin_xy[:2], dtype=float)
+        rel = np.asarray(xy, dtype=float).reshape(-1, 2) - o
+        length = np.linalg.norm(rel, axis=1)
+        n = max(2, int(np.ceil(length.max(initial=0.0) / (0.5 * grid.resolution_m))) + 1)
+        s = np.linspace(0.0, 1.0, n)[None, :]                                    # (1, n)
+        usable = s * length[:, None] <= length[:, None] - self.params.occlusion_margin_m
+        pts = o + s[..., None] * rel[:, None, :]                                 # (N, n, 2)
+        row, col = grid.world_to_cell(pts[..., 0].ravel(), pts[..., 1].ravel())
+        inside = grid.inside(row, col)
+        occ = np.zeros(row.shape, dtype=bool)
+        occ[inside] = grid.data[row[inside], col[inside]] >= 50
+        return ~(occ.reshape(pts.shape[:2]) & usable).any(axis=1)
 
     def observe(self, t_s: float, camera_pose_xy_yaw: Sequence[float],
                 people: Sequence[PersonState]) -> list[Observation]:
@@ -103,7 +130,8 @@ class Perception:
         p = self.params
         x, y, yaw = q.x, q.y, q.yaw
         if p.position_noise_m > 0.0:
-            x, y = (float(v) for v in np.array([x, y]) + self.rng.normal(0.0, p.position_noise_m, 2))
+            noise = self.rng.normal(0.0, p.position_noise_m, 2)
+            x, y = float(x + noise[0]), float(y + noise[1])
         if p.yaw_noise_rad > 0.0:
             yaw = float(wrap_angle(yaw + self.rng.normal(0.0, p.yaw_noise_rad)))
         tr = self._tracks.get(q.id)

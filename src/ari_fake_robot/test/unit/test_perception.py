@@ -79,7 +79,8 @@ def test_position_noise_has_the_configured_spread():
     for k in range(2000):
         o = per.observe(0.01 * k, CAM, [person("p", 3.0, 1.0, yaw=0.5)])[0]
         xs.append(o.x), ys.append(o.y), yaws.append(o.yaw)
-    assert np.mean(xs) == pytest.approx(3.0, abs=0.01) and np.mean(ys) == pytest.approx(1.0, abs=0.01)
+    assert np.mean(xs) == pytest.approx(3.0, abs=0.01)
+    assert np.mean(ys) == pytest.approx(1.0, abs=0.01)
     assert np.std(xs) == pytest.approx(0.1, rel=0.1) and np.std(ys) == pytest.approx(0.1, rel=0.1)
     assert np.std(yaws) == pytest.approx(0.05, rel=0.1)
 
@@ -124,3 +125,21 @@ def test_a_non_finite_camera_pose_detects_nobody(cam):
 def test_tracks_are_sorted_by_id():
     people = [person("z", 2, 0.1), person("a", 2, -0.1), person("m", 3, 0)]
     assert [o.person_id for o in perception().observe(0.0, CAM, people)] == ["a", "m", "z"]
+
+
+def test_walls_and_furniture_hide_people_when_given_the_occupancy():
+    from spring_common.world import World
+    world = World.from_dict({
+        "name": "t", "bounds": [-5, -5, 5, 5], "robot": {"pose": [0, 0, 0]},
+        "walls": [{"points": [[2, -0.5], [2, 0.5]], "thickness": 0.1}],
+        "obstacles": [
+            {"name": "desk", "polygon": [[1.0, 1.2], [1.5, 1.2], [1.5, 1.8], [1.0, 1.8]]},
+            {"name": "chair", "polygon": [[2.75, -1.75], [3.25, -1.75], [3.25, -1.25],
+                                          [2.75, -1.25]]}]})
+    per = Perception(PerceptionParams(fov_rad=math.radians(120)), np.random.default_rng(0),
+                     world.occupancy())
+    people = [person("behind_wall", 3.5, 0.0), person("beside_wall", 3.5, 1.0),
+              person("behind_desk", 2.0, 3.0), person("on_chair", 3.0, -1.5)]
+    assert [o.person_id for o in per.observe(0.0, CAM, people)] == ["beside_wall", "on_chair"]
+    blind = Perception(PerceptionParams(fov_rad=math.radians(120)))
+    assert len(blind.observe(0.0, CAM, people)) == 4, "without a grid nothing is occluded"

@@ -96,8 +96,8 @@ class _PersonHandle:
             try:
                 self.person.engagement = Engagement(msg.level)
             except ValueError:
-                rospy.logwarn_throttle(5.0, f"PeopleListener: {self.pid}: unknown engagement "
-                                            f"level {msg.level}, kept {self.person.engagement.name}")
+                rospy.logwarn_throttle(5.0, f"PeopleListener: {self.pid}: unknown engagement level "
+                                            f"{msg.level}, kept {self.person.engagement.name}")
 
     def _on_face_id(self, msg: String) -> None:
         with self.listener._lock:

@@ -36,12 +36,12 @@ people:
   - id: p1                               # a patient seated on chair_3
     pose: [-3.8, -2.95, 1.5708]
     posture: sitting
-  - id: p2                               # group g1, standing ahead-right of the robot
-    pose: [0.85, -2.0, 0.0]
+  - id: p2                               # group g1, standing ahead-right of the robot (centre (2.0, -1.2))
+    pose: [1.35, -1.2, 0.0]
   - id: p3
-    pose: [1.83, -1.44, -2.0944]
+    pose: [2.33, -0.64, -2.0944]
   - id: p4
-    pose: [1.83, -2.56, 2.0944]
+    pose: [2.33, -1.76, 2.0944]
   - id: p5                               # walks a loop in the north of the room
     pose: [-4.0, 2.0, 0.0]
     motion: {type: waypoints, waypoints: [[0.5, 2.0], [0.5, 3.0], [-4.0, 3.0], [-4.0, 2.0]], speed_mps: 0.8, loop: true}

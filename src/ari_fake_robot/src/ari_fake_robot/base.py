@@ -174,6 +174,11 @@ class BaseSim:
         self._people = _People(np.asarray(xy, dtype=float).reshape(-1, 2),
                                np.asarray(radii, dtype=float).reshape(-1), tuple(ids))
 
+    @property
+    def people_discs(self) -> tuple[np.ndarray, np.ndarray]:
+        """Copies of the people's discs last set: ((N, 2) centres, (N,) radii), m."""
+        return self._people.xy.copy(), self._people.radii.copy()
+
     # -- simulation ---------------------------------------------------------------------------
     def advance_to(self, t_s: float) -> list[Collision]:
         """Fixed substeps of 1/rate_hz up to ``t_s`` (at most ``max_substeps``; a longer gap

@@ -1,0 +1,38 @@
+# Parameters of the fake ARI node (private namespace ~, read once into
+# ari_fake_robot.config.FakeAriConfig; an unknown or bad value stops the node naming it).
+# Robot geometry and limits are NOT here: they come from /robot_description (URDF) and
+# /mobile_base_controller (spring_bringup/config/robot/base.yaml). The people have their own
+# file, config/people.yaml, loaded under ~people.
+# world_file: set by fake_ari.launch from its `world` argument (required, path to a world YAML).
+rate_hz: 50.0                   # base integration, joint execution, /joint_states, /odom, TF (Hz), default 50
+people_rate_hz: 10.0            # people simulation, perception and ROS4HRI publishing (Hz), default 10
+local_grid_rate_hz: 5.0         # /slam/grid_map publishing (Hz), default 5
+seed: 0                         # seed of the random generator (odometry noise, perception noise), default 0
+odom_noise_linear: 0.0          # std of the relative error of each step's distance in odometry (1), default 0 (odom == map)
+odom_noise_angular: 0.0         # std of the relative error of each step's rotation in odometry (1), default 0
+collision_report_period_s: 1.0  # while a collision lasts, ~collision and the log repeat at most this often (s), default 1
+look_at_timeout_s: 0.0          # eyes go back to rest this long after the last /robot_face/look_at (s); 0 = hold, default 0
+controllers:                    # trajectory controllers: /<name>/command -> joints whose names start with the prefix
+  head_controller: head_
+  arm_left_controller: arm_left_
+  arm_right_controller: arm_right_
+initial_joints:                 # start positions (rad), clamped to the URDF limits; others start at 0 (clamped), default {}
+  arm_left_2_joint: 0.1
+  arm_left_4_joint: 0.1
+  arm_right_2_joint: 0.1
+  arm_right_4_joint: 0.1
+local_grid:                     # /slam/grid_map: robot-centric, frame base_footprint, robot at the centre
+  size_m: 6.0                   # side of the square grid (m), default 6
+  resolution_m: 0.05            # cell size (m), default 0.05
+  range_m: 5.0                  # sensor range (m), default 5
+  fov_rad: 6.283185307          # sensor field of view, centred on the robot's x axis (rad), default 2 pi
+  sensor_offset_x_m: 0.0        # sensor position ahead of the base centre (m), default 0
+  p_occupied: 0.95              # occupancy probability of a seen obstacle cell (0..1), default 0.95 (value 95)
+  p_free: 0.05                  # occupancy probability of a seen free cell (0..1), default 0.05 (value 5)
+  unknown: -1                   # value of unseen cells: -1 (nav_msgs unknown) or 50, default -1
+eyes:                           # the eyes follow /robot_face/look_at; TF current_gaze_target shows where they look
+  max_yaw_rad: 0.35             # eye range left/right of the head's direction (rad), default 0.35
+  max_pitch_rad: 0.25           # eye range up/down (rad), default 0.25
+  max_speed_radps: 6.0          # saturating eye speed per axis (rad/s), default 6
+  gain_per_s: 20.0              # proportional gain of the eye motion (1/s), default 20
+  rest_distance_m: 1.5          # without a target the eyes look straight ahead this far (m), default 1.5

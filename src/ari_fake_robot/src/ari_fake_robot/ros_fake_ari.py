@@ -1,0 +1,368 @@
+"""The fake ARI's ROS side: parameters in, messages converted, the simulation cores called.
+
+Inputs: ``nav_vel`` (Twist), ``/{head,arm_left,arm_right}_controller/command``
+(JointTrajectory), ``/robot_face/look_at`` (PointStamped). Outputs: TF ``map -> odom ->
+base_footprint`` and ``current_gaze_target``, ``/odom``, ``/joint_states`` (all movable joints,
+``rate_hz``), latched ``/map``, ``/slam/grid_map`` (robot-centric, ``local_grid_rate_hz``),
+``~collision`` and ``~errors`` (std_msgs/String), the people per ROS4HRI (``people_rate_hz``).
+
+Callbacks validate and store; timers advance the simulation under one lock. A bad command is
+refused with a log line (and a message on ``~errors``); the node keeps running.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import PointStamped, TransformStamped, Twist
+from nav_msgs.msg import MapMetaData, OccupancyGrid, Odometry
+from sensor_msgs.msg import JointState
+from spring_common.robot_model import Frames, RobotModel
+from spring_common.ros_robot import load_base_limits, load_frames, load_robot_model
+from spring_common.world import World, load_world
+from std_msgs.msg import String
+from trajectory_msgs.msg import JointTrajectory
+
+from ari_fake_robot.base import BaseSim, BaseSimConfig, StaticClearance
+from ari_fake_robot.config import FakeAriConfig
+from ari_fake_robot.eyes import Eyes
+from ari_fake_robot.joints import JointGroupSim, TrajectoryError
+from ari_fake_robot.local_grid import LocalGridSensor
+
+
+def _yaw_quaternion(yaw: float) -> tuple[float, float, float, float]:
+    return (0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
+
+
+def _pose_matrix(x: float, y: float, yaw: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    out = np.eye(4)
+    out[:2, :2] = [[c, -s], [s, c]]
+    out[0, 3], out[1, 3] = x, y
+    return out
+
+
+def grid_message(data: np.ndarray, frame: str, stamp: rospy.Time, resolution_m: float,
+                 origin_x: float, origin_y: float) -> OccupancyGrid:
+    """nav_msgs/OccupancyGrid from an (H, W) array, row 0 at origin_y (row-major)."""
+    msg = OccupancyGrid()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame
+    msg.info = MapMetaData(map_load_time=stamp, resolution=resolution_m,
+                           width=int(data.shape[1]), height=int(data.shape[0]))
+    msg.info.origin.position.x = origin_x
+    msg.info.origin.position.y = origin_y
+    msg.info.origin.orientation.w = 1.0
+    msg.data = np.asarray(data, dtype=np.int8).ravel().tolist()
+    return msg
+
+
+class FakeAri:
+    """Owns the simulation cores, the publishers, subscribers and timers."""
+
+    def __init__(self, config: FakeAriConfig, world: World, model: RobotModel, frames: Frames,
+                 people_config: object | None = None) -> None:
+        self.config = config
+        self.world = world
+        self.model = model
+        self.frames = frames
+        self.lock = threading.Lock()
+        rng = np.random.default_rng(config.seed)
+        limits = load_base_limits()
+        grid = world.occupancy()
+        self.base = BaseSim(
+            BaseSimConfig.from_model(model, limits, rate_hz=config.rate_hz,
+                                     odom_noise_linear=config.odom_noise_linear,
+                                     odom_noise_angular=config.odom_noise_angular),
+            pose=world.robot_pose, clearance=StaticClearance(grid), rng=rng,
+            t0_s=rospy.Time.now().to_sec())
+        self.groups: dict[str, JointGroupSim] = {}
+        for controller, prefix in config.controllers.items():
+            names = model.joints_of_group(prefix)
+            if not names:
+                raise ValueError(f"controllers.{controller}: no movable joint of the robot "
+                                 f"description starts with '{prefix}'")
+            self.groups[controller] = JointGroupSim(model, names, config.initial_joints)
+        self.wheel_names = ["wheel_left_joint", "wheel_right_joint"]
+        for name in self.wheel_names:
+            model.joint(name)
+        self.eyes = Eyes(config.eyes)
+        self.local_grid = LocalGridSensor(config.local_grid, grid)
+        self._look_at: PointStamped | None = None
+        self._look_at_received = 0.0
+        self._tf_buffer: tf2_ros.Buffer | None = None
+        self._last_collision_report = -math.inf
+        self._in_collision = False
+        self._last_tick = rospy.Time.now().to_sec()
+        self._people = self._make_people(people_config, rng)
+
+        self.tf = tf2_ros.TransformBroadcaster()
+        self.joint_pub = rospy.Publisher("/joint_states", JointState, queue_size=5)
+        self.odom_pub = rospy.Publisher("/odom", Odometry, queue_size=5)
+        self.collision_pub = rospy.Publisher("~collision", String, queue_size=10)
+        self.error_pub = rospy.Publisher("~errors", String, queue_size=10)
+        self.map_pub = rospy.Publisher("/map", OccupancyGrid, queue_size=1, latch=True)
+        self.local_pub = rospy.Publisher("/slam/grid_map", OccupancyGrid, queue_size=1)
+        self.map_pub.publish(grid_message(grid.data, frames.map, rospy.Time.now(),
+                                          grid.resolution_m, grid.origin_x, grid.origin_y))
+        rospy.Subscriber("nav_vel", Twist, self._on_twist, queue_size=1)
+        for controller in self.groups:
+            rospy.Subscriber(f"/{controller}/command", JointTrajectory, self._on_trajectory,
+                             callback_args=controller, queue_size=5)
+        rospy.Subscriber("/robot_face/look_at", PointStamped, self._on_look_at, queue_size=1)
+        self._timers = [
+            rospy.Timer(rospy.Duration(1.0 / config.rate_hz), self._tick),
+            rospy.Timer(rospy.Duration(1.0 / config.local_grid_rate_hz), self._tick_grid),
+        ]
+        if self._people is not None:
+            self._timers.append(
+                rospy.Timer(rospy.Duration(1.0 / config.people_rate_hz), self._tick_people))
+        rospy.loginfo(f"fake ARI: world '{world.name}' ({world.source}), robot at "
+                      f"{world.robot_pose}, {len(world.people)} people")
+
+    # -- people (the people engineer's classes) --------------------------------------------
+    def _make_people(self, people_config: object | None, rng: np.random.Generator):
+        try:
+            from ari_fake_robot.people_params import PeopleConfig
+            from ari_fake_robot.people_sim import PeopleSimulation
+            from ari_fake_robot.perception import Perception
+            from ari_fake_robot.ros_people_publisher import PeoplePublisher
+        except ImportError as err:  # people simulation not installed: run without people
+            rospy.logwarn(f"fake ARI: no people simulation ({err}); running without people")
+            return None
+        cfg = people_config if people_config is not None else PeopleConfig()
+        sim = PeopleSimulation(self.world, cfg.sim, rng)
+        perception = Perception(cfg.perception, rng)
+        publisher = PeoplePublisher(cfg.publisher, reference_frame=self.frames.map)
+        self._people_t = rospy.Time.now().to_sec()
+        self._people_t0 = self._people_t
+        return sim, perception, publisher
+
+    # -- callbacks: validate and store ------------------------------------------------------
+    def refuse(self, message: str) -> None:
+        """A refused input: an error log (throttled per text) and a message on ~errors."""
+        rospy.logerr_throttle_identical(2.0, f"fake ARI: {message}")
+        self.error_pub.publish(String(data=message))
+
+    def _on_twist(self, msg: Twist) -> None:
+        v, w = msg.linear.x, msg.angular.z
+        now = rospy.Time.now().to_sec()
+        with self.lock:
+            try:
+                self.base.command(now, v, w)
+            except ValueError:
+                self.base.stop()
+                self.refuse(f"nav_vel: refused a non-finite Twist (linear.x={v}, "
+                            f"angular.z={w}); the base stops")
+
+    def _on_trajectory(self, msg: JointTrajectory, controller: str) -> None:
+        now = rospy.Time.now().to_sec()
+        points = [(p.time_from_start.to_sec(), list(p.positions)) for p in msg.points]
+        stamp = msg.header.stamp.to_sec() if not msg.header.stamp.is_zero() else None
+        with self.lock:
+            try:
+                report = self.groups[controller].set_goal(now, list(msg.joint_names), points,
+                                                          start_s=stamp)
+            except TrajectoryError as err:
+                self.refuse(f"/{controller}/command: refused trajectory: {err}")
+                return
+        for warning in report.warnings:
+            rospy.logwarn(f"fake ARI: /{controller}/command: {warning}")
+
+    def _on_look_at(self, msg: PointStamped) -> None:
+        p = msg.point
+        if not all(math.isfinite(v) for v in (p.x, p.y, p.z)):
+            self.refuse(f"/robot_face/look_at: refused a non-finite point ({p.x}, {p.y}, {p.z})")
+            return
+        with self.lock:
+            self._look_at = msg
+            self._look_at_received = rospy.Time.now().to_sec()
+
+    # -- geometry ----------------------------------------------------------------------------
+    def _joint_positions(self) -> dict[str, float]:
+        out: dict[str, float] = {}
+        for group in self.groups.values():
+            out.update(group.state())
+        return out
+
+    def _link_in_map(self, link: str) -> np.ndarray:
+        """4x4 pose of a robot link in map, from the base pose and the joint state."""
+        base = _pose_matrix(*self.base.pose)
+        return base @ self.model.transform(self.frames.base, link, self._joint_positions())
+
+    def _target_in_map(self, msg: PointStamped) -> np.ndarray | None:
+        p = np.array([msg.point.x, msg.point.y, msg.point.z, 1.0])
+        frame = msg.header.frame_id.lstrip("/") or self.frames.map
+        if frame == self.frames.map:
+            return p[:3]
+        if frame == self.frames.odom:
+            return (_pose_matrix(*self.base.map_to_odom) @ p)[:3]
+        if frame == self.frames.base or frame in {j.child for j in self.model.joints.values()}:
+            return (self._link_in_map(frame) @ p)[:3]
+        if self._tf_buffer is None:
+            self._tf_buffer = tf2_ros.Buffer(rospy.Duration(5.0))
+            self._tf_listener = tf2_ros.TransformListener(self._tf_buffer)
+        try:
+            tf = self._tf_buffer.lookup_transform(self.frames.map, frame, rospy.Time(0))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+                tf2_ros.ExtrapolationException) as err:
+            rospy.logwarn_throttle(2.0, f"fake ARI: /robot_face/look_at frame '{frame}': {err}")
+            return None
+        t, q = tf.transform.translation, tf.transform.rotation
+        x, y, z, w = q.x, q.y, q.z, q.w
+        rot = np.array([
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+        return rot @ p[:3] + np.array([t.x, t.y, t.z])
+
+    # -- timers --------------------------------------------------------------------------------
+    def _tick(self, event: rospy.timer.TimerEvent) -> None:
+        stamp = rospy.Time.now()
+        now = stamp.to_sec()
+        with self.lock:
+            dt = max(now - self._last_tick, 0.0)
+            self._last_tick = now
+            collisions = self.base.advance_to(now)
+            for group in self.groups.values():
+                group.step(now, dt)
+            self._step_eyes(now, dt)
+            self._report_collisions(collisions, now)
+            self._publish_state(stamp)
+
+    def _step_eyes(self, now: float, dt: float) -> None:
+        target = None
+        timeout = self.config.look_at_timeout_s
+        if self._look_at is not None and (timeout <= 0 or now - self._look_at_received <= timeout):
+            in_map = self._target_in_map(self._look_at)
+            if in_map is not None:
+                eyes = self._link_in_map(self.frames.eyes)
+                target = (np.linalg.inv(eyes) @ np.append(in_map, 1.0))[:3]
+        self.eyes.step(dt, target)
+
+    def _report_collisions(self, collisions: list, now: float) -> None:
+        if not collisions:
+            self._in_collision = False
+            return
+        period = self.config.collision_report_period_s
+        if not self._in_collision or now - self._last_collision_report >= period:
+            text = collisions[-1].describe()
+            self.collision_pub.publish(String(data=text))
+            rospy.logwarn(f"fake ARI: {text}")
+            self._last_collision_report = now
+        self._in_collision = True
+
+    def _publish_state(self, stamp: rospy.Time) -> None:
+        base = self.base
+        f = self.frames
+        js = JointState()
+        js.header.stamp = stamp
+        js.name = list(self.wheel_names)
+        js.position = list(base.wheel_positions)
+        js.velocity = list(base.wheel_velocities)
+        for group in self.groups.values():
+            js.name += group.joint_names
+            js.position += group.positions.tolist()
+            js.velocity += group.velocities.tolist()
+        self.joint_pub.publish(js)
+
+        ox, oy, oth = base.odom_pose
+        mx, my, mth = base.map_to_odom
+        gaze = self.eyes.gaze_point()
+        tfs = [self._transform(stamp, f.map, f.odom, (mx, my, 0.0), _yaw_quaternion(mth)),
+               self._transform(stamp, f.odom, f.base, (ox, oy, 0.0), _yaw_quaternion(oth)),
+               self._transform(stamp, f.eyes, f.gaze_target, gaze, (0.0, 0.0, 0.0, 1.0))]
+        self.tf.sendTransform(tfs)
+
+        odom = Odometry()
+        odom.header.stamp = stamp
+        odom.header.frame_id = f.odom
+        odom.child_frame_id = f.base
+        odom.pose.pose.position.x, odom.pose.pose.position.y = ox, oy
+        q = _yaw_quaternion(oth)
+        o = odom.pose.pose.orientation
+        o.x, o.y, o.z, o.w = q
+        odom.twist.twist.linear.x, odom.twist.twist.angular.z = base.velocity
+        self.odom_pub.publish(odom)
+
+    @staticmethod
+    def _transform(stamp, parent, child, xyz, quat) -> TransformStamped:
+        t = TransformStamped()
+        t.header.stamp = stamp
+        t.header.frame_id = parent
+        t.child_frame_id = child
+        t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = xyz
+        r = t.transform.rotation
+        r.x, r.y, r.z, r.w = quat
+        return t
+
+    def _people_discs(self) -> tuple[np.ndarray, np.ndarray, list[str]]:
+        if self._people is None:
+            return np.zeros((0, 2)), np.zeros(0), []
+        sim = self._people[0]
+        xy, radii = sim.positions_and_radii()
+        ids = [p.id for p in sim.ground_truth()]
+        return xy, radii, ids
+
+    def _tick_people(self, event: rospy.timer.TimerEvent) -> None:
+        stamp = rospy.Time.now()
+        now = stamp.to_sec()
+        sim, perception, publisher = self._people
+        with self.lock:
+            robot = self.base.pose
+            camera = self._link_in_map(self.frames.camera)
+        camera_pose = (camera[0, 3], camera[1, 3], math.atan2(camera[1, 0], camera[0, 0]))
+        dt = min(max(now - self._people_t, 0.0), 0.5)
+        self._people_t = now
+        try:
+            sim.step(now - self._people_t0, dt, robot[:2], self.base.config.radius_m)
+            obs = perception.observe(now - self._people_t0, camera_pose, sim.ground_truth())
+            publisher.publish(stamp, obs, sim.groups(), sim.pop_speech())
+        except Exception as err:  # noqa: BLE001 - a people bug must not stop the robot
+            rospy.logerr_throttle(5.0, f"fake ARI: people simulation failed: {err!r}")
+            return
+        xy, radii, ids = self._people_discs()
+        with self.lock:
+            self.base.set_people(xy, radii, ids)
+
+    def _tick_grid(self, event: rospy.timer.TimerEvent) -> None:
+        stamp = rospy.Time.now()
+        with self.lock:
+            pose = self.base.pose
+            xy, radii = self.base.people_discs
+        data = self.local_grid.compute(pose, xy, radii)
+        cfg = self.config.local_grid
+        self.local_pub.publish(grid_message(data, self.frames.base, stamp, cfg.resolution_m,
+                                            cfg.origin, cfg.origin))
+
+    def shutdown(self) -> None:
+        for timer in self._timers:
+            timer.shutdown()
+        if self._people is not None:
+            self._people[2].close()
+
+
+def main() -> None:
+    """Node entry: read parameters, load the world and the robot, build, spin."""
+    rospy.init_node("fake_ari")
+    try:
+        config = FakeAriConfig.from_params(rospy.get_param("~", {}))
+        world = load_world(config.world_file)
+        model = load_robot_model()
+        frames = load_frames()
+        people_config = None
+        try:
+            from ari_fake_robot.people_params import PeopleConfig
+            people_config = PeopleConfig.from_params(rospy.get_param("~people", {}))
+        except ImportError:
+            pass
+        node = FakeAri(config, world, model, frames, people_config)
+    except (ValueError, RuntimeError, OSError) as err:
+        rospy.logfatal(f"fake ARI cannot start: {err}")
+        raise SystemExit(1) from err
+    rospy.on_shutdown(node.shutdown)
+    rospy.spin()

@@ -1,0 +1,23 @@
+<!-- The fake ARI in a world: robot description and link frames, then the fake_ari node
+     (base, joints, eyes, maps, simulated people per ROS4HRI).
+     roslaunch spring_bringup fake_ari.launch world:=empty_room
+     roslaunch spring_bringup fake_ari.launch world_file:=/path/to/my_world.yaml
+     The world file's path is also set as /world_file, for nodes that need the named places. -->
+<launch>
+  <arg name="world" default="waiting_room" doc="world in spring_bringup/worlds (name without .yaml)"/>
+  <arg name="world_file" default="$(find spring_bringup)/worlds/$(arg world).yaml"
+       doc="path of the world file (overrides world)"/>
+  <arg name="config" default="$(find ari_fake_robot)/config/fake_ari.yaml"
+       doc="the fake ARI's parameters"/>
+  <arg name="people_config" default="$(find ari_fake_robot)/config/people.yaml"
+       doc="people simulation, perception and ROS4HRI publishing parameters"/>
+  <arg name="robot" default="true" doc="include robot.launch (false if already included)"/>
+
+  <include if="$(arg robot)" file="$(find spring_bringup)/launch/robot.launch"/>
+  <param name="/world_file" value="$(arg world_file)"/>
+  <node pkg="ari_fake_robot" type="fake_ari.py" name="fake_ari" output="screen">
+    <rosparam command="load" file="$(arg config)"/>
+    <rosparam command="load" ns="people" file="$(arg people_config)"/>
+    <param name="world_file" value="$(arg world_file)"/>
+  </node>
+</launch>

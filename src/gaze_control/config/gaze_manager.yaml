@@ -1,7 +1,8 @@
 # Gaze manager (gaze_manager.py): eyes first, then the head. Loaded as its private parameters.
 # Angles in rad (degrees in the comments), times in s. Head limits come from /robot_description.
 rate_hz: 20.0                 # control rate (Hz), default 20
-eye_range_rad: 0.44           # (25 deg) beyond this eye offset the head turns at once, default 0.44
+eye_range_rad: 0.30           # (17 deg) beyond this eye offset the head turns at once; keep it below
+                              # the eyes' own range (fake ARI: 20 deg yaw), default 0.30
 follow_threshold_rad: 0.14    # (8 deg) eye offsets above this make the head follow after the delay, default 0.14
 follow_delay_s: 1.0           # how long the eyes stay off-centre before the head follows (s), default 1.0
 recenter_tolerance_rad: 0.035 # (2 deg) the head stops once it points at the gaze target this closely, default 0.035

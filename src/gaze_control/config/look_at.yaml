@@ -19,7 +19,7 @@ velocity_scale: 0.6           # fraction (0, 1] of the URDF velocity limit (3.0 
 horizon_s: 0.2                # each trajectory point lies this far ahead (s), >= 1/rate_hz, default 0.2
 feedforward: 1.0              # weight [0, 1] of the target's angular rate (tracking), default 1.0
 behind_margin_rad: 0.35       # (20 deg) a target this close to straight behind keeps the head's side, default 0.35
-tolerance_rad: 0.026          # (1.5 deg) alignment tolerance for SUCCEEDED / OUT_OF_RANGE, default 0.026
+tolerance_rad: 0.0175         # (1.0 deg) alignment tolerance for SUCCEEDED / OUT_OF_RANGE, default 0.0175
 settle_ticks: 3               # ticks within tolerance before a goal succeeds, default 3
 lost_timeout_s: 1.0           # a target unavailable this long ends the goal TARGET_LOST, default 1.0
 frame_wait_s: 0.5             # how long a new goal waits for its TF frame before INVALID_GOAL, default 0.5

@@ -109,7 +109,7 @@ class TaskConfig:
     """tolerance_rad: alignment tolerance; settle_ticks: ticks within it to succeed;
     lost_timeout_s: how long a target may be unavailable before TARGET_LOST."""
 
-    tolerance_rad: float = math.radians(1.5)
+    tolerance_rad: float = math.radians(1.0)
     settle_ticks: int = 3
     lost_timeout_s: float = 1.0
 

@@ -44,7 +44,7 @@ def test_unknown_policy_is_refused():
 
 def test_shipped_yaml_loads_and_sets_every_field():
     server = LookAtServerConfig.from_params(yaml.safe_load((CONFIG / "look_at.yaml").read_text()))
-    assert server.task.tolerance_rad == pytest.approx(math.radians(1.5), abs=1e-3)
+    assert server.task.tolerance_rad == pytest.approx(math.radians(1.0), abs=1e-3)
     assert server.controller.pan.kp == 4.0 and server.group_policy == "center"
     assert server.controller.horizon_s >= 1.0 / server.rate_hz
     manager = GazeManagerNodeConfig.from_params(

@@ -1,0 +1,214 @@
+"""The /behaviour/look_at action server (spring_nvb_msgs/LookAt): the ROS side of task.py.
+
+Each goal is validated, its target resolved (TF for points, PeopleListener for persons and
+groups), then :class:`gaze_control.task.LookAtTask` is ticked at ``rate_hz`` with the target in the
+robot's base frame and the head's angles from /joint_states. While a goal runs, a latched
+``/gaze_control/look_at_active`` (std_msgs/Bool) says True: the gaze manager leaves the head alone.
+Every goal ends with a hold command (the head stops where it is) and a result whose ``status``
+says why; SUCCEEDED goals are actionlib-succeeded, PREEMPTED ones preempted, the rest aborted.
+"""
+
+from __future__ import annotations
+
+import math
+
+import actionlib
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import PointStamped
+from std_msgs.msg import Bool
+
+from gaze_control.config import LookAtServerConfig
+from gaze_control.control import HeadController
+from gaze_control.geometry import HeadKinematics
+from gaze_control.ros_common import (
+    EYES_TOPIC,
+    LOOK_AT_ACTIVE_TOPIC,
+    TF_ERRORS,
+    HeadCommander,
+    HeadState,
+    apply_transform,
+)
+from gaze_control.targets import group_target, person_face
+from gaze_control.task import GoalSpec, LookAtTask, Outcome, Status, TargetType, validate_goal
+from spring_common.robot_model import Frames
+from spring_common.ros_people import PeopleListener
+from spring_nvb_msgs.msg import LookAtAction, LookAtFeedback, LookAtGoal, LookAtResult
+
+ACTION = "/behaviour/look_at"
+
+
+class TargetUnavailable(Exception):
+    """This tick the target has no position (frame missing, person stale, group empty)."""
+
+
+def goal_spec(goal: LookAtGoal, default_frame: str) -> GoalSpec:
+    """The message as a plain GoalSpec; an empty point frame means the robot's base frame."""
+    p = goal.point.point
+    return GoalSpec(
+        target_type=int(goal.target_type), target_id=str(goal.target_id).strip(),
+        point=(float(p.x), float(p.y), float(p.z)),
+        frame_id=goal.point.header.frame_id.strip() or default_frame,
+        timeout_s=float(goal.timeout), track=bool(goal.track))
+
+
+class LookAtServer:
+    """Owns the action server, the head command publisher and the eyes' target publisher."""
+
+    def __init__(self, config: LookAtServerConfig, kin: HeadKinematics, frames: Frames,
+                 tf_buffer: tf2_ros.Buffer, people: PeopleListener) -> None:
+        self.config = config
+        self.kin = kin
+        self.frames = frames
+        self.tf = tf_buffer
+        self.people = people
+        self.controller = HeadController(kin, config.controller)
+        self.head = HeadState(kin)
+        self.commander = HeadCommander(kin)
+        self.eyes = rospy.Publisher(EYES_TOPIC, PointStamped, queue_size=1)
+        self.active = rospy.Publisher(LOOK_AT_ACTIVE_TOPIC, Bool, queue_size=1, latch=True)
+        self.active.publish(Bool(False))
+        self.server = actionlib.SimpleActionServer(ACTION, LookAtAction, self._execute,
+                                                   auto_start=False)
+        self.server.start()
+        rospy.loginfo("look_at: %s ready (head joints %s, %s; eyes %s)", ACTION,
+                      kin.pan.name, kin.tilt.name, kin.gaze_link)
+
+    # target resolution ----------------------------------------------------------------------
+    def _to_base(self, frame: str, point: tuple[float, float, float]) -> np.ndarray:
+        try:
+            tf = self.tf.lookup_transform(self.frames.base, frame, rospy.Time(0))
+        except TF_ERRORS as err:
+            raise TargetUnavailable(f"no transform {frame} -> {self.frames.base}: {err}") from None
+        return apply_transform(tf, np.asarray(point, dtype=float))
+
+    def _robot_xy(self, frame: str) -> tuple[float, float]:
+        xyz = self._to_frame(frame)
+        return float(xyz[0]), float(xyz[1])
+
+    def _to_frame(self, frame: str) -> np.ndarray:
+        try:
+            tf = self.tf.lookup_transform(frame, self.frames.base, rospy.Time(0))
+        except TF_ERRORS as err:
+            raise TargetUnavailable(f"no transform {self.frames.base} -> {frame}: {err}") from None
+        return apply_transform(tf, np.zeros(3))
+
+    def _resolve(self, goal: GoalSpec) -> tuple[np.ndarray, tuple[float, float, float], str]:
+        """(point in base, point in its own frame, its frame) of the target now."""
+        if goal.target_type == TargetType.POINT:
+            return self._to_base(goal.frame_id, goal.point), goal.point, goal.frame_id
+        ref = self.people.reference_frame
+        if goal.target_type == TargetType.PERSON:
+            person = self.people.person(goal.target_id)
+            if person is None:
+                raise TargetUnavailable(f"person '{goal.target_id}' is not tracked (or stale)")
+            face = person_face(person, self.config.face_height)
+            return self._to_base(ref, face), face, ref
+        members = self.people.groups().get(goal.target_id)
+        if not members:
+            raise TargetUnavailable(f"group '{goal.target_id}' is not published (or stale)")
+        found = group_target(self.config.group_policy, members, self.people.persons(),
+                             self._robot_xy(ref), self.config.face_height)
+        if found is None:
+            raise TargetUnavailable(f"no member of group '{goal.target_id}' is tracked")
+        return self._to_base(ref, found[0]), found[0], ref
+
+    def _check_target(self, goal: GoalSpec) -> str | None:
+        """None if the target can be found within frame_wait_s, else why it is an invalid goal."""
+        deadline = rospy.get_time() + self.config.frame_wait_s
+        while True:
+            try:
+                self._resolve(goal)
+                return None
+            except TargetUnavailable as err:
+                last = str(err)
+            if rospy.get_time() >= deadline or rospy.is_shutdown():
+                break
+            rospy.sleep(0.05)
+        if goal.target_type == TargetType.PERSON:
+            known = sorted(self.people.persons())
+            return f"unknown person id '{goal.target_id}': not tracked; tracked persons: {known}"
+        if goal.target_type == TargetType.GROUP:
+            known = sorted(self.people.groups())
+            return f"unknown group id '{goal.target_id}' ({last}); published groups: {known}"
+        return f"target frame '{goal.frame_id}' cannot be used: {last}"
+
+    # goal execution -------------------------------------------------------------------------
+    def _execute(self, msg: LookAtGoal) -> None:
+        start = rospy.get_time()
+        try:
+            outcome = self._run(msg, start)
+        except Exception as err:  # never let one goal take the server down
+            rospy.logerr("look_at: goal failed with %r", err)
+            outcome = Outcome(Status.FAILED, f"internal error: {err!r}", 0.0, 0.0,
+                              rospy.get_time() - start)
+        finally:
+            self.active.publish(Bool(False))
+        result = LookAtResult(status=int(outcome.status), message=outcome.message,
+                              pan_error=outcome.pan_error, tilt_error=outcome.tilt_error,
+                              duration=outcome.duration_s)
+        log = rospy.loginfo if outcome.status in (Status.SUCCEEDED, Status.PREEMPTED) \
+            else rospy.logwarn
+        log("look_at: %s: %s", outcome.status.name, outcome.message)
+        if outcome.status == Status.SUCCEEDED:
+            self.server.set_succeeded(result, outcome.message)
+        elif outcome.status == Status.PREEMPTED:
+            self.server.set_preempted(result, outcome.message)
+        else:
+            self.server.set_aborted(result, outcome.message)
+
+    def _run(self, msg: LookAtGoal, start: float) -> Outcome:
+        goal = goal_spec(msg, self.frames.base)
+
+        def invalid(reason: str) -> Outcome:
+            return Outcome(Status.INVALID_GOAL, reason, 0.0, 0.0, rospy.get_time() - start)
+
+        reason = validate_goal(goal)
+        if reason is None:
+            reason = self._check_target(goal)
+        if reason is not None:
+            return invalid(reason)
+        task = LookAtTask(goal, self.controller, self.config.task, start)
+        self.active.publish(Bool(True))
+        rate = rospy.Rate(self.config.rate_hz)
+        last = rospy.get_time()
+        try:
+            while not rospy.is_shutdown():
+                now = rospy.get_time()
+                dt, last = now - last, now
+                if self.server.is_preempt_requested():
+                    return task.preempt(now)
+                head = self.head.latest(self.config.joint_state_timeout_s)
+                if head is None:
+                    return task.fail(Status.FAILED, f"no fresh /joint_states with "
+                                     f"{self.kin.pan.name}, {self.kin.tilt.name} (last "
+                                     f"{self.head.age_s():.1f} s ago); head stopped", now)
+                try:
+                    target, own, frame = self._resolve(goal)
+                except TargetUnavailable as err:
+                    rospy.logwarn_throttle(2.0, f"look_at: {err}")
+                    target = None
+                tick = task.tick(now, target, head, dt)
+                if tick.command is not None:
+                    self.commander.send(tick.command)
+                    if self.config.drive_eyes:
+                        self._send_eyes(own, frame)
+                if tick.outcome is not None:
+                    return tick.outcome
+                if not (math.isnan(tick.pan_error) or math.isnan(tick.tilt_error)):
+                    self.server.publish_feedback(
+                        LookAtFeedback(pan_error=tick.pan_error, tilt_error=tick.tilt_error))
+                rate.sleep()
+            return task.fail(Status.FAILED, "node shutting down", rospy.get_time())
+        finally:
+            head = self.head.latest(math.inf)
+            if head is not None:
+                self.commander.send(self.controller.hold(head))
+
+    def _send_eyes(self, point: tuple[float, float, float], frame: str) -> None:
+        msg = PointStamped()
+        msg.header.frame_id = frame
+        msg.header.stamp = rospy.Time(0)  # latest transform: the eyes follow the robot's motion
+        msg.point.x, msg.point.y, msg.point.z = (float(v) for v in point)
+        self.eyes.publish(msg)

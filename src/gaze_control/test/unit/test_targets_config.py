@@ -49,7 +49,7 @@ def test_shipped_yaml_loads_and_sets_every_field():
     assert server.controller.horizon_s >= 1.0 / server.rate_hz
     manager = GazeManagerNodeConfig.from_params(
         yaml.safe_load((CONFIG / "gaze_manager.yaml").read_text()))
-    assert manager.manager.eye_range_rad == pytest.approx(math.radians(25), abs=0.01)
+    assert manager.manager.eye_range_rad == pytest.approx(0.30)
     assert manager.controller.pan.ki == 0.0
 
 

@@ -176,6 +176,10 @@ function renderScene(scene) {
     const tr = el("tr", { "data-id": p.id });
     for (const v of [p.id, `${f2(p.x)}, ${f2(p.y)}`, `${deg(p.yaw)}°`, p.posture, p.engagement,
                      p.speaking ? "yes" : "no", p.group || ""]) tr.append(el("td", {}, v));
+    const wants = p.wants_to_interact === null || p.wants_to_interact === undefined ? ""
+      : (p.wants_to_interact ? "yes" : "no");
+    tr.append(el("td", { class: "reason", title: p.reason || "" },
+                 wants + (p.reason ? ` (${p.reason})` : "")));
     const td = el("td");
     const btn = el("button", { type: "button", class: "interact" }, "interact");
     btn.addEventListener("click", () => override("start_interaction", { person: p.id }));

@@ -16,6 +16,8 @@ import pytest
 
 from interaction_manager.monitor.config import MonitorConfig
 from interaction_manager.monitor.overrides import OverrideError, Overrides, parse_args
+from interaction_manager.monitor.planner import (ExplanationLog, conversation_view,
+                                                 parse_argument_spec, planner_view)
 from interaction_manager.monitor.server import MonitorServer, token_ok
 from interaction_manager.monitor.state import MonitorState
 from interaction_manager.monitor.views import map_view, scene_view
@@ -328,3 +330,71 @@ def test_server_stop_ends_streams_and_frees_port(served) -> None:
             read_event(resp)
     with pytest.raises(OSError):
         urllib.request.urlopen(server.url, timeout=2)
+
+
+# ---- planner and conversation views --------------------------------------------------------
+def status(name: str, state: str = "idle", **kw) -> dict:
+    base = {"name": name, "description": f"{name} plan", "state": state, "message": "",
+            "explanation": "", "arguments": [], "marked_places": [], "tokens": [], "tasks": [],
+            "missing_capabilities": [], "started": 0.0}
+    return base | kw
+
+
+def test_parse_argument_spec() -> None:
+    assert parse_argument_spec("") == {}
+    assert parse_argument_spec("target (required), greeting=Hello! How are you?, timeout_s=60.0") \
+        == {"target": None, "greeting": "Hello! How are you?", "timeout_s": "60.0"}
+    assert parse_argument_spec("place=reception_desk") == {"place": "reception_desk"}
+
+
+def test_planner_view_available_and_running() -> None:
+    statuses = [
+        status("idle"),
+        status("approach_and_greet", "running", arguments=["target=p1"],
+               marked_places=["near", "look_done"], tokens=[1, 2], explanation="waving",
+               tasks=[{"plan": "approach_and_greet", "request_id": "a/wave#1", "kind": "gesture",
+                       "target": "p1", "explanation": "waving at person p1"}], started=12.34567),
+    ]
+    v = planner_view(statuses, {"idle": {}}, {"approach_and_greet": ["start", "near", "done"]},
+                     [], True)
+    assert [p["name"] for p in v["available"]] == ["approach_and_greet", "idle"]
+    assert v["available"][0]["arguments"] is None and v["available"][1]["arguments"] == {}
+    (run,) = v["running"]
+    assert run["args"] == {"target": "p1"} and run["marking"] == {"near": 1, "look_done": 2}
+    assert run["places"] == ["start", "near", "done", "look_done"]
+    assert run["tasks"] == [{"kind": "gesture", "target": "p1", "explanation": "waving at person p1"}]
+    json.dumps(v)
+
+
+def test_explanation_log_newest_first_without_repeats() -> None:
+    log = ExplanationLog(keep=3)
+    task = {"plan": "greet", "request_id": "greet/approach#1", "kind": "navigate",
+            "explanation": "approaching person p3: facing the robot within 2.5 m for 3 s"}
+    assert log.add(1.0, "greet: approaching person p3", [task])
+    assert not log.add(2.0, "greet: approaching person p3", [task])  # nothing new
+    assert log.add(3.0, "greet: waving", [])
+    assert [i["text"] for i in log.items] == [
+        "waving", "approaching person p3",
+        "navigate: approaching person p3: facing the robot within 2.5 m for 3 s"]
+    assert log.items[0]["plan"] == "greet"
+    log.add(4.0, "idle", [])
+    assert len(log.items) == 3 and log.items[0] == {"time": 4.0, "plan": "", "text": "idle"}
+
+
+def test_conversation_view_active_newest_first() -> None:
+    convs = [{"id": "c1", "active": True, "participants": ["p2", "robot"],
+              "utterances": [{"stamp": 1.0, "speaker": "p2", "text": "<b>hi</b>", "intent": ""},
+                             {"stamp": 2.0, "speaker": "robot", "text": "Hello", "intent": ""}]},
+             {"id": "c0", "active": False, "participants": ["p1"], "utterances": []}]
+    (c,) = conversation_view(convs, keep=1)
+    assert c["id"] == "c1" and c["participants"] == ["p2", "robot"]
+    assert c["utterances"] == [{"time": 2.0, "speaker": "robot", "text": "Hello", "intent": ""}]
+
+
+def test_start_plan_with_unknown_arguments_spec_is_passed_on() -> None:
+    state, ov, calls = make_overrides()
+    planner = state.get("planner")
+    planner["available"].append({"name": "guide", "description": "", "arguments": None})
+    state.set("planner", planner)
+    out = ov.execute("start_plan", {"plan": "guide", "args": {"place": "desk"}})
+    assert out["ok"] and calls == [("start_plan", {"plan": "guide", "args": {"place": "desk"}})]

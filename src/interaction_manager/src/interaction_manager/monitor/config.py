@@ -28,6 +28,11 @@ class MonitorConfig:
     max_overrides: int = 20  # override outcomes kept (newest first)
     call_timeout_s: float = 5.0  # how long an override waits for the manager's service
     stale_after_s: float = 1.0  # a robot or gaze transform older than this is not drawn (s)
+    manager_timeout_s: float = 3.0  # no plan status for this long: the manager is disconnected
+    plans_dir: str = ""  # plan files, to show every place of a net; "": the package's plans/
+    interaction_plan: str = "approach_and_greet"  # what "start interaction" starts
+    conversation_plan: str = "approach_and_greet"  # what "start conversation" starts
+    person_argument: str = "target"  # the plans' argument that takes the person id
     nav_goal_topic: str = "/social_mpc/goal"  # navigation goal (geometry_msgs/PoseStamped)
     nav_path_topic: str = "/social_mpc/path"  # planned path (nav_msgs/Path); empty: no goal
 
@@ -45,13 +50,16 @@ class MonitorConfig:
         if not isinstance(self.token, str) or (self.token and len(self.token) < 8):
             raise bad("token", "must be empty (a random one) or a string of at least 8 characters")
         for name in ("scene_rate_hz", "push_period_s", "keepalive_s", "call_timeout_s",
-                     "stale_after_s"):
+                     "stale_after_s", "manager_timeout_s"):
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
                 raise bad(name, "must be a finite number > 0")
-        for name in ("nav_goal_topic", "nav_path_topic"):
+        for name in ("nav_goal_topic", "nav_path_topic", "interaction_plan", "conversation_plan",
+                     "person_argument"):
             if not isinstance(getattr(self, name), str) or not getattr(self, name):
-                raise bad(name, "must be a non-empty topic name")
+                raise bad(name, "must be a non-empty string")
+        if not isinstance(self.plans_dir, str):
+            raise bad("plans_dir", "must be a folder path or empty")
         for name in ("max_explanations", "max_utterances", "max_overrides"):
             v = getattr(self, name)
             if not isinstance(v, int) or isinstance(v, bool) or v < 1:

@@ -137,7 +137,9 @@ class Overrides:
         if plan in running:
             raise OverrideError(f"plan {plan!r} is already running; stop it first", 409)
         plan_args = parse_args(args.get("args"))
-        declared = available[plan].get("arguments") or {}
+        declared = available[plan].get("arguments")
+        if declared is None:  # its arguments are not known (yet): the manager checks them
+            return {"plan": plan, "args": plan_args}
         unknown = sorted(set(plan_args) - set(declared))
         if unknown:
             raise OverrideError(f"plan {plan}: unknown argument(s) {', '.join(unknown)}; "

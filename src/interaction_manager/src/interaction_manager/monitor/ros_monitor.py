@@ -7,7 +7,15 @@ Inputs (all optional: what is absent is shown as absent, never invented):
     ROS4HRI people and groups (PeopleListener)          -> "scene" people, groups
     navigation goal and path (config: nav_goal_topic, nav_path_topic)      -> "scene" goal, path
     /humans/voices/<id>/speech of tracked people        -> "conversation" heard
-    the interaction manager's topics and services       -> "planner", "conversation", overrides
+    /interaction_manager/plans (PlanStatusArray)       -> "planner" available, running, marking
+    /interaction_manager/list_plans (service)          -> "planner" each plan's arguments
+    /interaction_manager/interaction_state             -> "planner" explanations, newest first
+    /interaction_manager/social_state                  -> "scene" people: wants to interact, why
+    /dialogue/state (DialogueState)                    -> "conversation" conversations
+    /interaction_manager/robot_speech (RobotSpeech)    -> "conversation" robot utterances
+Overrides call /interaction_manager/start_plan and stop_plan; "start interaction" starts
+``interaction_plan`` with ``person_argument``=<person>, "start conversation" starts
+``conversation_plan`` likewise (config/monitor.yaml).
 
 The robot's radius comes from the robot description (/robot_description), when it is loaded.
 """
@@ -25,12 +33,18 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path as PathMsg
+from spring_nvb_msgs.msg import (DialogueState, InteractionState, PlanStatusArray, RobotSpeech,
+                                 SocialState)
+from spring_nvb_msgs.srv import ListPlans, StartPlan, StopPlan
 
 from interaction_manager.monitor.config import MonitorConfig
-from interaction_manager.monitor.overrides import Overrides
+from interaction_manager.monitor.overrides import OverrideError, Overrides
+from interaction_manager.monitor.planner import (ExplanationLog, conversation_view,
+                                                 parse_argument_spec, planner_view)
 from interaction_manager.monitor.server import MonitorServer
 from interaction_manager.monitor.state import MonitorState
 from interaction_manager.monitor.views import map_view, push_newest, scene_view
+from interaction_manager.petri import load_library
 from spring_common.robot_model import RobotModel
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_frames
@@ -43,9 +57,21 @@ def _yaw(q) -> float:  # noqa: ANN001 - geometry_msgs/Quaternion
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
-def web_root() -> Path:
-    """The page's folder: <interaction_manager>/web."""
-    return Path(rospkg.RosPack().get_path("interaction_manager")) / "web"
+def package_path() -> Path:
+    return Path(rospkg.RosPack().get_path("interaction_manager"))
+
+
+def _status_dict(s) -> dict:  # noqa: ANN001 - spring_nvb_msgs/PlanStatus
+    return {"name": s.name, "description": s.description, "state": s.state,
+            "message": s.message, "explanation": s.explanation, "arguments": list(s.arguments),
+            "marked_places": list(s.marked_places), "tokens": list(s.tokens),
+            "tasks": [_task_dict(t) for t in s.tasks],
+            "missing_capabilities": list(s.missing_capabilities), "started": s.started.to_sec()}
+
+
+def _task_dict(t) -> dict:  # noqa: ANN001 - spring_nvb_msgs/TaskState
+    return {"plan": t.plan, "request_id": t.request_id, "kind": t.kind, "target": t.target,
+            "explanation": t.explanation}
 
 
 class MonitorNode:
@@ -58,9 +84,21 @@ class MonitorNode:
         self.frames = load_frames()
         self.state = MonitorState()
         self.overrides = Overrides(self.state, max_log=config.max_overrides)
-        for name in Overrides.NAMES:
-            self.overrides.set_handler(name, None, "the interaction manager is not connected")
+        self.overrides.set_handler("start_plan", lambda a: self._start(a["plan"], a["args"]))
+        self.overrides.set_handler("stop_plan", self._stop)
+        self.overrides.set_handler("start_interaction", lambda a: self._start(
+            config.interaction_plan, {config.person_argument: a["person"]}))
+        self.overrides.set_handler("start_conversation", lambda a: self._start(
+            config.conversation_plan, {config.person_argument: a["person"]}))
         self._lock = threading.Lock()
+        self._statuses: list[dict] = []
+        self._statuses_at = -math.inf  # monotonic time of the last PlanStatusArray
+        self._specs: dict[str, dict] = {}
+        self._specs_tried_at = -math.inf
+        self._places = self._load_places()
+        self._explanations = ExplanationLog(config.max_explanations)
+        self._social: dict[str, dict] = {}
+        self._robot_said: list[dict] = []
         self._goal: tuple[float, float, float] | None = None
         self._path: list[tuple[float, float]] = []
         self._robot_radius_m: float | None = None
@@ -72,8 +110,17 @@ class MonitorNode:
             rospy.Subscriber("/map", OccupancyGrid, self._on_map, queue_size=1),
             rospy.Subscriber(config.nav_goal_topic, PoseStamped, self._on_goal, queue_size=1),
             rospy.Subscriber(config.nav_path_topic, PathMsg, self._on_path, queue_size=1),
+            rospy.Subscriber("/interaction_manager/plans", PlanStatusArray, self._on_plans,
+                             queue_size=1),
+            rospy.Subscriber("/interaction_manager/interaction_state", InteractionState,
+                             self._on_interaction_state, queue_size=10),
+            rospy.Subscriber("/interaction_manager/social_state", SocialState, self._on_social,
+                             queue_size=1),
+            rospy.Subscriber("/dialogue/state", DialogueState, self._on_dialogue, queue_size=1),
+            rospy.Subscriber("/interaction_manager/robot_speech", RobotSpeech,
+                             self._on_robot_speech, queue_size=10),
         ]
-        self.server = MonitorServer(config, self.state, self.overrides, web_root(),
+        self.server = MonitorServer(config, self.state, self.overrides, package_path() / "web",
                                     log=rospy.loginfo).start()
         self._timer = rospy.Timer(rospy.Duration(1.0 / config.scene_rate_hz), self._on_scene_timer)
 
@@ -116,6 +163,99 @@ class MonitorNode:
         self.state.update("conversation", lambda c: {
             **c, "heard": push_newest(c["heard"], item, self.config.max_utterances)})
 
+    # ---- planner and conversation ------------------------------------------------------------
+    def _load_places(self) -> dict[str, list[str]]:
+        """Every plan's places (to show the empty ones too); {} if the plans cannot be read."""
+        folder = self.config.plans_dir or str(package_path() / "plans")
+        try:
+            return {name: list(net.places) for name, net in load_library(folder).items()}
+        except Exception as err:  # only the display of empty places is lost
+            rospy.logwarn(f"monitor: cannot read the plans in {folder} ({err}); "
+                          "running plans show their marked places only")
+            return {}
+
+    def _on_plans(self, msg: PlanStatusArray) -> None:
+        with self._lock:
+            self._statuses = [_status_dict(s) for s in msg.plans]
+            self._statuses_at = time.monotonic()
+        self._publish_planner()
+
+    def _on_interaction_state(self, msg: InteractionState) -> None:
+        with self._lock:
+            changed = self._explanations.add(time.time(), msg.summary,
+                                             [_task_dict(t) for t in msg.tasks])
+        if changed:
+            self._publish_planner()
+
+    def _publish_planner(self) -> None:
+        with self._lock:
+            connected = time.monotonic() - self._statuses_at < self.config.manager_timeout_s
+            view = planner_view(self._statuses, self._specs, self._places,
+                                self._explanations.items, connected)
+        self.state.set("planner", view)
+
+    def _refresh_specs(self) -> None:
+        """Asks list_plans for the plans' arguments when a plan has none known yet."""
+        with self._lock:
+            unknown = {s["name"] for s in self._statuses} - set(self._specs)
+        if not unknown or time.monotonic() - self._specs_tried_at < 5.0:
+            return
+        self._specs_tried_at = time.monotonic()
+        try:
+            rospy.wait_for_service("/interaction_manager/list_plans", timeout=0.5)
+            r = rospy.ServiceProxy("/interaction_manager/list_plans", ListPlans)()
+        except (rospy.ROSException, rospy.ServiceException) as err:
+            rospy.logwarn_throttle(30.0, f"monitor: list_plans failed: {err}")
+            return
+        with self._lock:
+            self._specs = {n: parse_argument_spec(a) for n, a in zip(r.names, r.arguments,
+                                                                     strict=False)}
+        self._publish_planner()
+
+    def _call(self, service: str, srv_type, *args):  # noqa: ANN001, ANN202
+        try:
+            rospy.wait_for_service(service, timeout=self.config.call_timeout_s)
+        except rospy.ROSException as err:
+            raise OverrideError(f"{service} is not available (is the interaction manager "
+                                "running?)", 503) from err
+        try:
+            r = rospy.ServiceProxy(service, srv_type)(*args)
+        except rospy.ServiceException as err:
+            raise OverrideError(f"{service} failed: {err}", 502) from err
+        if not r.success:
+            raise OverrideError(f"refused by the interaction manager: {r.message}", 409)
+        return r
+
+    def _start(self, plan: str, args: dict[str, str]) -> str:
+        r = self._call("/interaction_manager/start_plan", StartPlan, plan,
+                       [f"{k}={v}" for k, v in args.items()])
+        return r.message or f"plan {plan} started"
+
+    def _stop(self, args: dict) -> str:
+        r = self._call("/interaction_manager/stop_plan", StopPlan, args["plan"])
+        return r.message or f"plan {args['plan']} stopped"
+
+    def _on_social(self, msg: SocialState) -> None:
+        social = {p.id: {"wants_to_interact": bool(p.wants_to_interact), "reason": p.reason,
+                         "distance": p.distance} for p in msg.persons}
+        with self._lock:
+            self._social = social
+
+    def _on_dialogue(self, msg: DialogueState) -> None:
+        conversations = [{"id": c.id, "active": c.active, "participants": list(c.participants),
+                          "utterances": [{"stamp": u.stamp.to_sec(), "speaker": u.speaker,
+                                          "text": u.text, "intent": u.intent}
+                                         for u in c.utterances]} for c in msg.conversations]
+        view = conversation_view(conversations, self.config.max_utterances)
+        self.state.update("conversation", lambda c: {**c, "conversations": view,
+                                                     "connected": True})
+
+    def _on_robot_speech(self, msg: RobotSpeech) -> None:
+        item = {"time": round(time.time(), 3), "text": msg.text, "to": msg.addressee}
+        self.state.update("conversation", lambda c: {
+            **c, "robot_utterances": push_newest(c["robot_utterances"], item,
+                                                 self.config.max_utterances)})
+
     # ---- scene -------------------------------------------------------------------------------
     def _lookup(self, child: str) -> tuple[object | None, str]:
         """The transform map -> child if fresh, else (None, why)."""
@@ -149,7 +289,10 @@ class MonitorNode:
         if tf is not None:
             gaze = (tf.translation.x, tf.translation.y, tf.translation.z)
         with self._lock:
-            goal, path = self._goal, list(self._path)
+            goal, path, social = self._goal, list(self._path), dict(self._social)
         self.state.set("scene", scene_view(
             robot, self._robot_radius(), gaze, self.people.persons().values(),
-            self.people.groups(), goal=goal, path=path, errors=errors, frame=self.frames.map))
+            self.people.groups(), goal=goal, path=path, errors=errors, frame=self.frames.map,
+            social=social))
+        self._publish_planner()  # "connected" goes false when the manager stops publishing
+        self._refresh_specs()

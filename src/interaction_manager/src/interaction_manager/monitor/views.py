@@ -43,23 +43,30 @@ def map_view(width: int, height: int, resolution_m: float, origin_xy_yaw: Sequen
             "cells": base64.b64encode(coded.tobytes()).decode("ascii")}
 
 
-def person_view(p: TrackedPerson) -> dict[str, Any] | None:
-    """One tracked person; None when its pose is not finite."""
+def person_view(p: TrackedPerson, social: Mapping[str, Any] | None = None) -> dict[str, Any] | None:
+    """One tracked person; None when its pose is not finite. ``social``: the interaction
+    manager's view of the person (wants_to_interact, reason, distance), when there is one."""
     if not _finite(p.x, p.y, p.yaw):
         return None
     v = (p.vx, p.vy) if _finite(p.vx, p.vy) else (0.0, 0.0)
+    social = social or {}
+    distance = social.get("distance")
     return {"id": p.id, "x": _r(p.x), "y": _r(p.y), "yaw": _r(p.yaw),
             "vx": _r(v[0], 2), "vy": _r(v[1], 2), "posture": p.posture.name.lower(),
             "engagement": p.engagement.name.lower(), "speaking": bool(p.speaking),
-            "group": p.group_id}
+            "group": p.group_id, "wants_to_interact": social.get("wants_to_interact"),
+            "reason": social.get("reason", ""),
+            "distance": _r(distance, 2) if _finite(distance) else None}
 
 
 def scene_view(robot: Sequence[float] | None, robot_radius_m: float | None, gaze: Sequence[float] | None, people: Iterable[TrackedPerson],
                groups: Mapping[str, Sequence[str]], goal: Sequence[float] | None = None,
                path: Iterable[Sequence[float]] = (), errors: Iterable[str] = (),
-               frame: str = "map") -> dict[str, Any]:
+               frame: str = "map", social: Mapping[str, Mapping[str, Any]] | None = None,
+               ) -> dict[str, Any]:
     """The top-down scene: robot (x, y, yaw) and its radius, gaze target (x, y, z), people,
-    groups (id -> members), navigation goal (x, y, yaw) and path [(x, y), ...], in ``frame``.
+    groups (id -> members), navigation goal (x, y, yaw) and path [(x, y), ...], in ``frame``;
+    ``social``: person id -> the manager's social state of that person (optional).
 
     No time stamp in it, on purpose: a still scene gives an equal section, hence no push.
     """
@@ -79,7 +86,7 @@ def scene_view(robot: Sequence[float] | None, robot_radius_m: float | None, gaze
             errors.append("gaze target is not finite")
     people_v = []
     for p in sorted(people, key=lambda q: q.id):
-        pv = person_view(p)
+        pv = person_view(p, (social or {}).get(p.id))
         if pv is None:
             errors.append(f"person {p.id}: pose is not finite")
         else:

@@ -179,7 +179,7 @@ class TestMonitorNode(unittest.TestCase):
         self.assertIn("'nobody' is not tracked", body["message"])
         status, body = self.post("start_interaction", {"person": "p1"})
         self.assertEqual(status, 503, body)
-        self.assertIn("not connected", body["message"])
+        self.assertIn("start_plan is not available", body["message"])
         log = self.get("/api/overrides")[1]
         self.assertEqual([o["status"] for o in log], [503, 400])
 

@@ -39,7 +39,7 @@ class ManagerState(enum.Enum):
 class ManagerConfig:
     """Thresholds of the eyes-then-head policy (rad, s)."""
 
-    eye_range_rad: float = math.radians(25.0)
+    eye_range_rad: float = 0.30
     follow_threshold_rad: float = math.radians(8.0)
     follow_delay_s: float = 1.0
     recenter_tolerance_rad: float = math.radians(2.0)

@@ -1,0 +1,263 @@
+#!/usr/bin/env python3
+"""rostest client of gaze.test: /behaviour/look_at and the gaze manager on the fake ARI.
+
+Checks go through what the robot does, not what the server says: /joint_states and the TF of
+the head links (robot_state_publisher) for where the head points, TF ``current_gaze_target``
+for the eyes, and every /head_controller/command for the limits of the robot description.
+"""
+
+import math
+import threading
+import unittest
+
+import actionlib
+import numpy as np
+import rospy
+import rostest
+import tf2_ros
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import PointStamped
+from sensor_msgs.msg import JointState
+from spring_common.robot_model import RobotModel
+from spring_common.testing import wait_for
+from std_msgs.msg import Bool, String
+from trajectory_msgs.msg import JointTrajectory
+
+from gaze_control.geometry import HeadKinematics
+from spring_nvb_msgs.msg import LookAtAction, LookAtGoal, LookAtResult
+
+T = 20.0  # timeout of every wait (s)
+DEG = math.pi / 180.0
+
+
+class Recorder:
+    """Keeps the messages of a topic (thread-safe)."""
+
+    def __init__(self, topic, cls, keep_all=False):
+        self.msgs, self.keep_all = [], keep_all
+        self._lock = threading.Lock()
+        self.sub = rospy.Subscriber(topic, cls, self._cb, queue_size=100)
+
+    def _cb(self, msg):
+        with self._lock:
+            if self.keep_all:
+                self.msgs.append((rospy.get_time(), msg))
+            else:
+                self.msgs = [(rospy.get_time(), msg)]
+
+    def all(self):
+        with self._lock:
+            return list(self.msgs)
+
+    def last(self):
+        with self._lock:
+            return self.msgs[-1][1] if self.msgs else None
+
+
+class GazeOnFakeAri(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("gaze_rostest")
+        cls.model = RobotModel.from_urdf(rospy.get_param("/robot_description"))
+        cls.kin = HeadKinematics(cls.model)
+        cls.tf = tf2_ros.Buffer()
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf)
+        cls.commands = Recorder("/head_controller/command", JointTrajectory, keep_all=True)
+        cls.joints = Recorder("/joint_states", JointState)
+        cls.active = Recorder("/gaze_control/look_at_active", Bool, keep_all=True)
+        cls.manager_state = Recorder("/gaze_manager/state", String, keep_all=True)
+        cls.look_at_pub = rospy.Publisher("/look_at", PointStamped, queue_size=1)
+        cls.client = actionlib.SimpleActionClient("/behaviour/look_at", LookAtAction)
+        assert cls.client.wait_for_server(rospy.Duration(T)), "no /behaviour/look_at server"
+        wait_for(lambda: cls.head() is not None, T, "head joint states")
+        wait_for(lambda: cls.manager_state.last() is not None, T, "the gaze manager's state")
+
+    # helpers -----------------------------------------------------------------------------
+    @classmethod
+    def head(cls):
+        msg = cls.joints.last()
+        if msg is None or "head_1_joint" not in msg.name:
+            return None
+        return (msg.position[msg.name.index("head_1_joint")],
+                msg.position[msg.name.index("head_2_joint")])
+
+    def lookup(self, target, source):
+        return wait_for(lambda: self.tf.lookup_transform(target, source, rospy.Time(0)), T,
+                        f"TF {source} -> {target}")
+
+    def point_in_base(self, frame, xyz=(0.0, 0.0, 0.0)):
+        tf = self.lookup("base_footprint", frame)
+        t, q = tf.transform.translation, tf.transform.rotation
+        x, y, z, w = q.x, q.y, q.z, q.w
+        rot = np.array([
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+        return rot @ np.asarray(xyz, float) + [t.x, t.y, t.z]
+
+    def gaze_misalignment(self, point_base):
+        """Angle between the eyes' x axis (TF of sellion_link) and the direction to a point."""
+        eyes = self.point_in_base("sellion_link")
+        ahead = self.point_in_base("sellion_link", (1.0, 0.0, 0.0)) - eyes
+        d = np.asarray(point_base) - eyes
+        return math.acos(np.clip(ahead @ d / np.linalg.norm(d), -1.0, 1.0))
+
+    def send(self, target_type, target_id="", point=None, frame="base_footprint", timeout=5.0,
+             track=False, feedback=None):
+        goal = LookAtGoal(target_type=target_type, target_id=target_id, timeout=timeout,
+                          track=track)
+        if point is not None:
+            goal.point.header.frame_id = frame
+            goal.point.point.x, goal.point.point.y, goal.point.point.z = point
+        self.client.send_goal(goal, feedback_cb=feedback)
+
+    def result(self, timeout=T):
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(timeout)), "no result in time")
+        return self.client.get_result()
+
+    def look_ahead(self):
+        eye_z = self.kin.gaze_pose(0.0, 0.0)[2, 3]
+        self.send(LookAtGoal.TARGET_POINT, point=(3.0, 0.0, eye_z))
+        self.assertEqual(self.result().status, LookAtResult.SUCCEEDED)
+
+    def setUp(self):
+        self.look_ahead()
+
+    # tests -------------------------------------------------------------------------------
+    def test_01_point_to_the_left_within_2_degrees(self):
+        point = (1.0, 1.2, 1.2)
+        self.send(LookAtGoal.TARGET_POINT, point=point, timeout=5.0)
+        res = self.result()
+        self.assertEqual(res.status, LookAtResult.SUCCEEDED, res.message)
+        self.assertLess(max(abs(res.pan_error), abs(res.tilt_error)), 2 * DEG)
+        self.assertLess(res.duration, 5.0)
+        # the head really points there (TF of the links from /joint_states)
+        self.assertLess(self.gaze_misalignment(point), 2 * DEG)
+
+    def test_02_target_behind_ends_at_the_joint_limit(self):
+        self.send(LookAtGoal.TARGET_POINT, point=(-2.0, 0.4, 1.3), timeout=5.0)
+        res = self.result()
+        self.assertEqual(res.status, LookAtResult.OUT_OF_RANGE, res.message)
+        self.assertIn("beyond the pan limit 75.0 deg", res.message)
+        pan_limit = self.model.joint("head_1_joint").upper
+        self.assertAlmostEqual(self.head()[0], pan_limit, delta=1.5 * DEG)
+        self.assertGreater(res.pan_error, 60 * DEG)
+
+    def test_03_person_walking_past_is_tracked(self):
+        wait_for(lambda: self.point_in_base("person_w1") is not None, T, "walker w1")
+        errors = []
+        self.send(LookAtGoal.TARGET_PERSON, "w1", timeout=5.0, track=True,
+                  feedback=lambda fb: errors.append((rospy.get_time(), fb.pan_error)))
+        start = rospy.get_time()
+        res = self.result()
+        self.assertEqual(res.status, LookAtResult.SUCCEEDED, res.message)
+        self.assertAlmostEqual(res.duration, 5.0, delta=0.3)
+        settled = [abs(e) for t, e in errors if t > start + 1.0]
+        self.assertGreater(len(settled), 40)
+        self.assertLess(max(settled), 3 * DEG, f"tracking error up to {max(settled) / DEG:.1f} deg")
+        # the walker moved across the view while the head followed it
+        pans = [abs(m.points[0].positions[0]) for _, m in self.commands.all()[-60:]]
+        self.assertGreater(max(pans) - min(pans), 5 * DEG)
+
+    def test_04_group_centre(self):
+        wait_for(lambda: self.point_in_base("person_a1") is not None, T, "group member a1")
+        self.send(LookAtGoal.TARGET_GROUP, "g1", timeout=5.0)
+        res = self.result()
+        self.assertEqual(res.status, LookAtResult.SUCCEEDED, res.message)
+        centre = (self.point_in_base("person_a1") + self.point_in_base("person_a2")) / 2
+        centre[2] = 1.6  # standing face height
+        self.assertLess(self.gaze_misalignment(centre), 3 * DEG)
+
+    def test_05_bad_goals_are_invalid_and_the_server_lives_on(self):
+        cases = [
+            (dict(target_type=LookAtGoal.TARGET_PERSON, target_id="nobody"),
+             "unknown person id 'nobody'"),
+            (dict(target_type=LookAtGoal.TARGET_GROUP, target_id="g42"), "unknown group id 'g42'"),
+            (dict(target_type=LookAtGoal.TARGET_POINT, point=(1.0, 0.0, 1.0), frame="nowhere"),
+             "target frame 'nowhere'"),
+            (dict(target_type=LookAtGoal.TARGET_POINT, point=(math.nan, 0.0, 1.0)), "not finite"),
+            (dict(target_type=9), "target_type 9"),
+            (dict(target_type=LookAtGoal.TARGET_PERSON, target_id=""), "target_id is empty"),
+        ]
+        for kwargs, text in cases:
+            self.send(**kwargs)
+            res = self.result()
+            self.assertEqual(res.status, LookAtResult.INVALID_GOAL, res.message)
+            self.assertIn(text, res.message)
+            self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
+        self.look_ahead()  # still serving
+
+    def test_06_preemption(self):
+        got_feedback = threading.Event()
+        self.send(LookAtGoal.TARGET_PERSON, "s1", timeout=0.0, track=True,
+                  feedback=lambda fb: got_feedback.set())
+        self.assertTrue(got_feedback.wait(T), "no feedback")
+        # while the goal runs it owns the head: the gaze manager yields
+        wait_for(lambda: self.active.last() is not None and self.active.last().data, T,
+                 "look_at_active true")
+        wait_for(lambda: self.manager_state.last().data == "yielded", T, "manager yielded")
+        self.client.cancel_goal()
+        res = self.result()
+        self.assertEqual(res.status, LookAtResult.PREEMPTED, res.message)
+        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
+        wait_for(lambda: not self.active.last().data, T, "look_at_active false")
+        # a new goal preempts a running one too
+        self.send(LookAtGoal.TARGET_PERSON, "s1", timeout=0.0, track=True)
+        wait_for(lambda: self.client.get_state() == GoalStatus.ACTIVE, T, "second goal active")
+        first = self.client
+        second = actionlib.SimpleActionClient("/behaviour/look_at", LookAtAction)
+        self.assertTrue(second.wait_for_server(rospy.Duration(T)))
+        eye_z = self.kin.gaze_pose(0.0, 0.0)[2, 3]
+        goal = LookAtGoal(target_type=LookAtGoal.TARGET_POINT, timeout=5.0)
+        goal.point.header.frame_id = "base_footprint"
+        goal.point.point.x, goal.point.point.z = 3.0, eye_z
+        second.send_goal(goal)
+        self.assertTrue(second.wait_for_result(rospy.Duration(T)))
+        self.assertEqual(second.get_result().status, LookAtResult.SUCCEEDED)
+        self.assertTrue(first.wait_for_result(rospy.Duration(T)))
+        self.assertEqual(first.get_result().status, LookAtResult.PREEMPTED)
+
+    def test_07_gaze_manager_moves_the_eyes_first_then_the_head(self):
+        wait_for(lambda: self.manager_state.last().data == "idle", T, "manager idle after setUp")
+        head0 = self.head()
+        eye_z = self.kin.gaze_pose(0.0, 0.0)[2, 3]
+        yaw = 13 * DEG  # past the follow threshold (8 deg), within the eye range (17 deg)
+        target = np.array([2.5 * math.cos(yaw), 2.5 * math.sin(yaw), eye_z])
+        n_states = len(self.manager_state.all())
+        msg = PointStamped()
+        msg.header.frame_id = "base_footprint"
+        msg.point.x, msg.point.y, msg.point.z = target
+
+        def eyes_on_target():
+            self.look_at_pub.publish(msg)
+            gaze = self.point_in_base("current_gaze_target")
+            eyes = self.point_in_base("sellion_link")
+            a, b = gaze - eyes, target - eyes
+            return math.acos(np.clip(a @ b / np.linalg.norm(a) / np.linalg.norm(b), -1, 1)) < 2 * DEG
+
+        wait_for(eyes_on_target, T, "eyes on the /look_at target")
+        # the eyes got there while the head had not moved
+        self.assertAlmostEqual(self.head()[0], head0[0], delta=0.5 * DEG)
+        wait_for(lambda: self.head()[0] > head0[0] + 5 * DEG, T, "head following the eyes")
+        wait_for(lambda: self.manager_state.last().data == "idle"
+                 and self.head()[0] > head0[0] + 10 * DEG, T, "head recentred the eyes")
+        states = [m.data for _, m in self.manager_state.all()[n_states:]]
+        self.assertEqual(states[:3], ["waiting", "following", "idle"], states)
+        self.assertLess(self.gaze_misalignment(target), 3 * DEG)
+
+    def test_99_head_commands_never_exceed_the_limits(self):
+        commands = self.commands.all()
+        self.assertGreater(len(commands), 100)
+        pan, tilt = self.model.joint("head_1_joint"), self.model.joint("head_2_joint")
+        for _, msg in commands:
+            self.assertEqual(list(msg.joint_names), ["head_1_joint", "head_2_joint"])
+            for point in msg.points:
+                for joint, position, velocity in zip((pan, tilt), point.positions,
+                                                     point.velocities, strict=True):
+                    self.assertTrue(joint.within(position), f"{joint.name} at {position}")
+                    self.assertLessEqual(abs(velocity), joint.max_velocity + 1e-6)
+                self.assertGreater(point.time_from_start.to_sec(), 0.0)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("gaze_control", "gaze_on_fake_ari", GazeOnFakeAri)

@@ -10,4 +10,5 @@
   </include>
 
   <!-- behaviour generation and management -->
+  <include file="$(find gaze_control)/launch/gaze.launch"/>
 </launch>

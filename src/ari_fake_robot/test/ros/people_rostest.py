@@ -18,7 +18,7 @@ from hri_msgs.msg import (
     IdsMatch,
     LiveSpeech,
 )
-from spring_common.people import Posture
+from spring_common.people import Engagement, Posture
 from spring_common.ros_people import PeopleListener
 from spring_common.testing import wait_for
 from std_msgs.msg import Bool, Float32, String
@@ -183,6 +183,19 @@ class TestPeople(unittest.TestCase):
         # the walker cruises at 1.5 m/s along x: the estimate must get there
         wait_for(lambda: (p := self.people.person("p_walker")) and
                  abs(abs(p.vx) - 1.5) < 0.2 and abs(p.vy) < 0.2, T, "p_walker at 1.5 m/s")
+
+    def test_07b_listener_reads_engagement_and_keeps_it_on_a_bad_level(self):
+        wait_for(lambda: self.people.person("p_static"), T, "p_static fresh")
+        pub = rospy.Publisher("/humans/persons/p_static/engagement_status", EngagementLevel,
+                              queue_size=2, latch=True)
+        pub.publish(EngagementLevel(level=EngagementLevel.ENGAGED))
+        wait_for(lambda: self.people.person("p_static").engagement == Engagement.ENGAGED, T,
+                 "p_static engaged")
+        pub.publish(EngagementLevel(level=42))  # not a level: ignored, the subscription lives on
+        pub.publish(EngagementLevel(level=EngagementLevel.DISENGAGING))
+        wait_for(lambda: self.people.person("p_static").engagement == Engagement.DISENGAGING, T,
+                 "p_static disengaging")
+        pub.unregister()
 
     def test_08_listener_callbacks(self):
         wait_for(lambda: IN_VIEW | {"p_walker"} <= set(self.appeared), T, "appeared callbacks")

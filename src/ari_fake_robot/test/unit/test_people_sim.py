@@ -54,6 +54,27 @@ def test_people_walking_head_on_avoid_each_other_and_arrive(offset):
     assert math.hypot(p["b"].x + 4, p["b"].y - offset) < 0.3, p["b"]
 
 
+def test_a_crowd_crossing_one_point_keeps_apart_and_everyone_arrives():
+    n = 6
+    angles = [2 * math.pi * k / n for k in range(n)]
+    world = make_world([{"id": f"w{k}", "pose": [4 * math.cos(a), 4 * math.sin(a), a + math.pi],
+                         "motion": {"type": "social_force",
+                                    "goal": [-4 * math.cos(a), -4 * math.sin(a)]}}
+                        for k, a in enumerate(angles)])
+    sim = sim_of(world)
+    gaps = []
+
+    def record(s):
+        d = np.linalg.norm(s.pos[:, None] - s.pos[None], axis=2)
+        np.fill_diagonal(d, np.inf)
+        gaps.append(d.min())
+
+    run(sim, 30.0, record=record)
+    assert min(gaps) >= 2 * sim.params.person_radius_m, f"overlap: {min(gaps):.2f} m"
+    for p, a in zip(sim.ground_truth(), angles, strict=True):
+        assert math.hypot(p.x + 4 * math.cos(a), p.y + 4 * math.sin(a)) < 0.3, p
+
+
 @pytest.mark.parametrize("offset", [0.0, 0.2])
 def test_walker_avoids_the_robot(offset):
     world = make_world([

@@ -6,9 +6,14 @@
   <maintainer email="team@spring-nvb.invalid">SPRING NVB team</maintainer>
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>spring_common</depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>actionlib</exec_depend>
+  <exec_depend>actionlib_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>hri_msgs</exec_depend>
   <exec_depend>spring_nvb_msgs</exec_depend>
-  <depend>spring_common</depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -1,0 +1,20 @@
+# The interaction manager node (nodes/interaction_manager_node.py), loaded as ~ parameters.
+# plans_dir and world_file are set by launch/interaction_manager.launch.
+autostart: [warmup]                 # plans started at start-up, in order (default [warmup])
+rate_hz: 10.0                       # step rate of the plans (Hz, default 10)
+status_period_s: 1.0                # ~plans and ~interaction_state are republished at least this often (s, default 1)
+social_state_topic: /interaction_manager/social_state   # SocialState input (default as here)
+dialogue_state_topic: /dialogue/state                   # DialogueState input (default as here)
+map_frame: map                      # frame of the robot pose given to the plans (default map)
+base_frame: base_footprint          # the robot's base frame (default base_footprint)
+social_stale_s: 2.0                 # no SocialState for this long: nobody is known to be there (s, default 2)
+behaviours:
+  navigate_server: /behaviour/navigate   # Navigate action server (default /behaviour/navigate)
+  look_at_server: /behaviour/look_at     # LookAt action server (default /behaviour/look_at)
+  gesture_server: /behaviour/gesture     # Gesture action server (default /behaviour/gesture)
+  speech_topic: /interaction_manager/robot_speech   # RobotSpeech of the say behaviour (default as here)
+  stop_topic: nav_vel               # a zero Twist goes here when a navigation is cancelled ("" = none; default nav_vel)
+  wav_dir: /tmp/interaction_manager_speech   # where say writes its WAV files (default as here)
+  voice: en                         # espeak-ng voice (default en)
+  words_per_minute: 160             # espeak-ng speed, 80..450 (default 160)
+  server_check_s: 0.05              # how long a capability check waits for a missing server (s, default 0.05)

@@ -1,0 +1,218 @@
+"""The behaviour controller interface, ROS side: action clients and the ``say`` behaviour.
+
+One ``actionlib.ActionClient`` per server (``/behaviour/navigate``, ``/behaviour/look_at``,
+``/behaviour/gesture``): unlike the simple client it tracks several goals at once, so two plans
+may each have a goal on a server (the server decides which one runs). A missing server is
+reported by ``missing()`` and the plan sees the ``unavailable`` outcome with the server's name;
+a server that disappears while a goal runs ends that goal as ``failed`` (checked by ``poll``).
+Cancelling a navigation goal also publishes one zero twist on ``stop_topic``, so that the robot
+stops even if the server is gone.
+
+``say``: publishes ``spring_nvb_msgs/RobotSpeech`` (text, addressee, WAV path, duration) on
+``speech_topic`` after synthesising the text with espeak-ng into ``wav_dir``; the action lasts
+the utterance's duration (the robot is speaking), then succeeds.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import actionlib
+import rospy
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import Pose2D, Twist
+from spring_nvb_msgs.msg import (
+    GestureAction,
+    GestureGoal,
+    LookAtAction,
+    LookAtGoal,
+    NavigateAction,
+    NavigateGoal,
+    RobotSpeech,
+)
+
+from interaction_manager.actions import ActionOutcome, ActionRequest
+from interaction_manager.behaviours import BehaviourError, goal_fields, outcome_of, synthesize
+
+
+@dataclass(frozen=True)
+class BehaviourConfig:
+    """ROS names and tunables of the behaviour controller (config/interaction_manager.yaml)."""
+
+    navigate_server: str = "/behaviour/navigate"
+    look_at_server: str = "/behaviour/look_at"
+    gesture_server: str = "/behaviour/gesture"
+    speech_topic: str = "/interaction_manager/robot_speech"
+    stop_topic: str = "nav_vel"
+    wav_dir: str = "/tmp/interaction_manager_speech"
+    voice: str = "en"
+    words_per_minute: int = 160
+    server_check_s: float = 0.05
+
+    def __post_init__(self) -> None:
+        if not 80 <= self.words_per_minute <= 450:
+            raise ValueError(f"behaviours.words_per_minute: {self.words_per_minute!r} not in 80..450")
+        if not self.server_check_s > 0:
+            raise ValueError(f"behaviours.server_check_s: {self.server_check_s!r} must be > 0")
+
+
+_KINDS = {
+    "navigate": (NavigateAction, NavigateGoal),
+    "look_at": (LookAtAction, LookAtGoal),
+    "gesture": (GestureAction, GestureGoal),
+}
+
+
+def _goal(kind: str, fields: dict[str, Any]) -> Any:
+    goal = _KINDS[kind][1]()
+    for name, value in fields.items():
+        if name == "pose":
+            goal.pose = Pose2D(*value)
+        elif name == "point":
+            goal.point.point.x, goal.point.point.y, goal.point.point.z = value
+        elif name == "frame_id":
+            if kind == "navigate":
+                goal.frame_id = value
+            else:
+                goal.point.header.frame_id = value
+        else:
+            setattr(goal, name, value)
+    return goal
+
+
+class BehaviourController:
+    """Implements interaction_manager.manager.BehaviourPort over actionlib."""
+
+    def __init__(self, config: BehaviourConfig, places: dict[str, Any]) -> None:
+        self.config = config
+        self.places = places
+        self._lock = threading.RLock()
+        servers = {"navigate": config.navigate_server, "look_at": config.look_at_server,
+                   "gesture": config.gesture_server}  # fmt: skip
+        self._servers = servers
+        self._clients = {k: actionlib.ActionClient(ns, _KINDS[k][0]) for k, ns in servers.items()}
+        self._capability = {ns: k for k, ns in servers.items()}
+        self._goals: dict[str, tuple[str, Any, Callable[[ActionOutcome], None]]] = {}
+        self._speech: dict[str, rospy.Timer] = {}
+        self._speech_pub = rospy.Publisher(config.speech_topic, RobotSpeech, queue_size=10)
+        self._stop_pub = rospy.Publisher(config.stop_topic, Twist, queue_size=1) if config.stop_topic else None
+        self._count = 0
+        self._available: dict[str, bool] = {}
+        self._polled_at = -1e9
+
+    # -- BehaviourPort ----------------------------------------------------------------------
+    def missing(self, capability: str) -> str:
+        if capability == "say":
+            return ""
+        kind = self._capability.get(capability)
+        if kind is None:
+            return f"unknown capability {capability!r}"
+        if not self._available.get(kind):  # cached by poll(); re-checked in case it just started
+            self._available[kind] = self._connected(kind, self.config.server_check_s)
+        if not self._available[kind]:
+            return f"capability {kind} is missing: no action server on {capability}"
+        return ""
+
+    def _connected(self, kind: str, timeout_s: float) -> bool:
+        return bool(self._clients[kind].wait_for_server(rospy.Duration(timeout_s)))
+
+    def start(self, request: ActionRequest, done: Callable[[ActionOutcome], None]) -> None:
+        if request.kind == "say":
+            threading.Thread(target=self._say, args=(request, done), daemon=True).start()
+            return
+        try:
+            goal = _goal(request.kind, goal_fields(request.kind, request.params, self.places))
+        except BehaviourError as err:
+            done(ActionOutcome("invalid", str(err)))
+            return
+        kind = request.kind
+
+        def transition(gh: actionlib.ClientGoalHandle) -> None:
+            if gh.get_comm_state() != actionlib.CommState.DONE:
+                return
+            with self._lock:
+                entry = self._goals.pop(request.request_id, None)
+            if entry is not None:
+                entry[2](self._outcome(kind, gh))
+
+        with self._lock:
+            gh = self._clients[kind].send_goal(goal, transition_cb=transition)
+            if gh.get_comm_state() != actionlib.CommState.DONE:
+                self._goals[request.request_id] = (kind, gh, done)
+
+    def cancel(self, request_id: str) -> None:
+        with self._lock:
+            entry = self._goals.pop(request_id, None)
+            timer = self._speech.pop(request_id, None)
+        if timer is not None:
+            timer.shutdown()
+        if entry is not None:
+            kind, gh, _ = entry
+            gh.cancel()
+            if kind == "navigate" and self._stop_pub is not None:
+                self._stop_pub.publish(Twist())  # stop the base even if the server is gone
+
+    def poll(self, now: float) -> None:
+        """Refresh which servers are there (every second); end the goals of servers that went
+        away (their goal handles would never finish)."""
+        if now - self._polled_at < 1.0:
+            return
+        self._polled_at = now
+        with self._lock:
+            self._available = {k: self._connected(k, 0.001) for k in self._clients}
+            lost = [(rid, e) for rid, e in self._goals.items() if not self._available[e[0]]]
+            for rid, _ in lost:
+                del self._goals[rid]
+        for _, (kind, _, done) in lost:
+            done(ActionOutcome("failed", f"the {kind} server {self._servers[kind]} went away"))
+
+    def shutdown(self) -> None:
+        for rid in list(self._goals) + list(self._speech):
+            self.cancel(rid)
+
+    # -- internals ----------------------------------------------------------------------------
+    @staticmethod
+    def _outcome(kind: str, gh: actionlib.ClientGoalHandle) -> ActionOutcome:
+        status, text = gh.get_goal_status(), gh.get_goal_status_text()
+        result = gh.get_result()
+        if status in (GoalStatus.PREEMPTED, GoalStatus.RECALLED):
+            return ActionOutcome("preempted", text or "preempted")
+        if status == GoalStatus.REJECTED:
+            return ActionOutcome("invalid", f"goal rejected: {text}" if text else "goal rejected")
+        if result is None:
+            return ActionOutcome("failed", f"{kind} ended (goal status {status}) without a result: {text}")
+        code = result.error_code if kind == "gesture" else result.status
+        return outcome_of(kind, code, result.message or text)
+
+    def _say(self, request: ActionRequest, done: Callable[[ActionOutcome], None]) -> None:
+        text = str(request.params.get("text", ""))
+        to = str(request.params.get("to", "") or "")
+        with self._lock:
+            self._count += 1
+            n = self._count
+        path = Path(self.config.wav_dir) / f"say_{int(time.time())}_{n}.wav"
+        try:
+            duration = synthesize(text, path, self.config.voice, self.config.words_per_minute)
+        except BehaviourError as err:
+            self._speech_pub.publish(RobotSpeech(text=text, addressee=to, wav_path="", duration=0.0))
+            done(ActionOutcome("failed", str(err)))
+            return
+        msg = RobotSpeech(text=text, addressee=to, wav_path=str(path), duration=duration)
+        msg.header.stamp = rospy.Time.now()
+        self._speech_pub.publish(msg)
+
+        def finished(_event: Any) -> None:
+            with self._lock:
+                still = self._speech.pop(request.request_id, None)
+            if still is not None:
+                done(ActionOutcome("succeeded", f"said {text!r} ({duration:.1f} s)"))
+
+        with self._lock:
+            self._speech[request.request_id] = rospy.Timer(
+                rospy.Duration(max(duration, 0.01)), finished, oneshot=True
+            )

@@ -110,11 +110,24 @@ class PeopleSimulation:
                  rng: np.random.Generator | None = None) -> None:
         self.params = params or PeopleSimParams()
         self.rng = rng if rng is not None else np.random.default_rng()
-        specs = list(world.people)
-        self.ids: list[str] = [s.id for s in specs]
+        self.world = world
+        self._specs = list(world.people)
+        self.ids: list[str] = [s.id for s in self._specs]
         self._index = {pid: i for i, pid in enumerate(self.ids)}
-        n = len(specs)
-        self._specs = specs
+        self._events = sorted(getattr(world, "events", []), key=lambda e: e.t)
+        for e in self._events:
+            if e.type not in EVENT_TYPES:
+                raise ValueError(f"event at t={e.t}: type {e.type!r} is not one of {EVENT_TYPES}")
+            self._person_index(e.person, f"event at t={e.t}")
+        for g in getattr(world, "groups", []):
+            for m in g.members:
+                self._person_index(m, f"groups[{g.id}]")
+        self.field = ObstacleField.from_world(world, self.params.grid_resolution_m)
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to the world's start (t = 0, no event applied); cheap: for RL episodes."""
+        n = len(self._specs)
         self.pos = np.zeros((n, 2))
         self.vel = np.zeros((n, 2))
         self.yaw = np.zeros(n)
@@ -135,26 +148,21 @@ class PeopleSimulation:
         self.t_s = 0.0
         self._speech: list[Utterance] = []
         self._robot_xy: np.ndarray | None = None
-        for i, s in enumerate(specs):
+        for i, s in enumerate(self._specs):
             self._reset_person(i)
             self.present[i] = bool(getattr(s, "present", True))
-        # groups: id -> centre and member indices; slots per member index
-        self.group_ids: list[str] = [g.id for g in getattr(world, "groups", [])]
+        # groups: centre and member indices per group; a slot per member
+        groups = list(getattr(self.world, "groups", []))
+        self.group_ids: list[str] = [g.id for g in groups]
         self._group_members: list[list[int]] = [[] for _ in self.group_ids]
         self._group_centre = np.zeros((len(self.group_ids), 2))
         self._group_has_centre = np.zeros(len(self.group_ids), dtype=bool)
         self._slot = np.zeros((n, 2))
-        for gi, g in enumerate(getattr(world, "groups", [])):
+        for gi, g in enumerate(groups):
             for m in g.members:
-                self._join(self._person_index(m, f"groups[{g.id}]"), gi, assign=False)
+                self._join(self._index[m], gi, assign=False)
             self._assign_slots(gi)  # centre = mean of the initial members
-        self._events = sorted(getattr(world, "events", []), key=lambda e: e.t)
-        for e in self._events:
-            if e.type not in EVENT_TYPES:
-                raise ValueError(f"event at t={e.t}: type {e.type!r} is not one of {EVENT_TYPES}")
-            self._person_index(e.person, f"event at t={e.t}")
         self._next_event = 0
-        self.field = ObstacleField.from_world(world, self.params.grid_resolution_m)
 
     # set-up helpers -------------------------------------------------------------------------
     def _person_index(self, pid: str, where: str) -> int:

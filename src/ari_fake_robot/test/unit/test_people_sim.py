@@ -210,6 +210,25 @@ def test_walk_to_leaves_the_group_and_look_at_robot_turns_to_it():
     assert sim.groups() == {}, "a group of one is no group"
 
 
+def test_reset_replays_the_same_episode():
+    world = make_world(
+        [{"id": "a", "pose": [-3, 0, 0], "motion": {"type": "social_force", "goal": [3, 0]}},
+         {"id": "b", "pose": [3, 0.1, math.pi], "present": False,
+          "motion": {"type": "social_force", "goal": [-3, 0.1]}}],
+        events=[{"t": 1.0, "type": "arrive", "person": "b"},
+                {"t": 2.0, "type": "say", "person": "b", "text": "hi"}])
+    sim = sim_of(world)
+    first = []
+    run(sim, 5.0, (0.0, 1.0), 0.3, record=lambda s: first.append(s.pos.copy()))
+    said = sim.pop_speech()
+    sim.reset()
+    assert [p.id for p in sim.ground_truth()] == ["a"], "b is absent again before t = 1"
+    second = []
+    run(sim, 5.0, (0.0, 1.0), 0.3, record=lambda s: second.append(s.pos.copy()))
+    assert np.array_equal(np.array(first), np.array(second))
+    assert sim.pop_speech() == said and len(said) == 1
+
+
 def test_bad_steps_and_robot_inputs():
     sim = sim_of(make_world([{"id": "a", "pose": [0, 0, 0]}]))
     with pytest.raises(ValueError, match="dt_s"):

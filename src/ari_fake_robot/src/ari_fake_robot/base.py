@@ -86,27 +86,41 @@ class BaseSimConfig:
 
 
 class StaticClearance:
-    """Distance (m) from any point to the nearest occupied cell of a grid, by a distance map.
+    """Distance (m) from a point to the nearest occupied cell (its square, not its centre).
 
-    Computed once (scipy's Euclidean distance transform); a query is one array lookup. The
-    distance is to the occupied cell's edge (centre distance minus half a cell), and 0 outside
-    the grid (outside the map counts as occupied).
+    Far from obstacles one lookup in a distance map (scipy's Euclidean distance transform,
+    computed once) answers; within ``exact_within_m`` of an occupied cell the distance to the
+    nearby cells' squares is computed exactly, so contact is found to the map's rasterisation,
+    not to a cell. Outside the grid the distance is 0 (outside the map counts as occupied).
     """
 
-    def __init__(self, grid: OccupancyGrid) -> None:
+    def __init__(self, grid: OccupancyGrid, exact_within_m: float = 0.5) -> None:
         self.grid = grid
-        occupied = grid.data >= 50
-        if occupied.any():
-            dist = distance_transform_edt(~occupied) * grid.resolution_m
-            self._dist = np.maximum(dist - 0.5 * grid.resolution_m, 0.0)
+        self.exact_within_m = exact_within_m
+        self._occupied = grid.data >= 50
+        if self._occupied.any():
+            self._dist = distance_transform_edt(~self._occupied) * grid.resolution_m
         else:
             self._dist = np.full(grid.data.shape, np.inf)
 
     def distance(self, x: float, y: float) -> float:
-        row, col = self.grid.world_to_cell(x, y)
-        if not self.grid.inside(row, col):
+        grid = self.grid
+        row, col = grid.world_to_cell(x, y)
+        if not grid.inside(row, col):
             return 0.0
-        return float(self._dist[row, col])
+        coarse = float(self._dist[row, col])
+        if coarse > self.exact_within_m:
+            return coarse - 1.5 * grid.resolution_m  # slack: cell centres, not the point
+        half = math.ceil(self.exact_within_m / grid.resolution_m) + 1
+        r0, c0 = max(row - half, 0), max(col - half, 0)
+        rows, cols = np.nonzero(self._occupied[r0:row + half + 1, c0:col + half + 1])
+        if len(rows) == 0:
+            return coarse
+        cx, cy = grid.cell_to_world(rows + r0, cols + c0)
+        h = grid.resolution_m / 2.0
+        dx = np.maximum(np.abs(cx - x) - h, 0.0)
+        dy = np.maximum(np.abs(cy - y) - h, 0.0)
+        return float(np.hypot(dx, dy).min())
 
 
 @dataclass(frozen=True)

@@ -96,7 +96,7 @@ class FakeAri:
         self._look_at_received = 0.0
         self._tf_buffer: tf2_ros.Buffer | None = None
         self._last_collision_report = -math.inf
-        self._in_collision = False
+        self._last_collision_s = -math.inf
         self._last_tick = rospy.Time.now().to_sec()
         self._people = self._make_people(people_config, rng)
 
@@ -245,16 +245,16 @@ class FakeAri:
         self.eyes.step(dt, target)
 
     def _report_collisions(self, collisions: list, now: float) -> None:
+        """~collision and a log line when a collision starts, then at most once a period."""
         if not collisions:
-            self._in_collision = False
             return
-        period = self.config.collision_report_period_s
-        if not self._in_collision or now - self._last_collision_report >= period:
+        fresh = now - self._last_collision_s > 0.5
+        self._last_collision_s = now
+        if fresh or now - self._last_collision_report >= self.config.collision_report_period_s:
             text = collisions[-1].describe()
             self.collision_pub.publish(String(data=text))
             rospy.logwarn(f"fake ARI: {text}")
             self._last_collision_report = now
-        self._in_collision = True
 
     def _publish_state(self, stamp: rospy.Time) -> None:
         base = self.base

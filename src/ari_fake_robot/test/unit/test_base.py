@@ -145,9 +145,9 @@ def test_collision_with_furniture_is_refused_and_reported(config):
         hits += base.advance_to(t)
     assert hits, "driving into the box must be reported"
     assert hits[0].obstacle == "static" and "wall or furniture" in hits[0].describe()
-    # stopped at the box: the disc does not enter it, and stops within two map cells of it
+    # stopped at the box: the disc does not enter it, and stops within a map cell of it
     assert base.pose[0] + config.radius_m <= 1.0 + 1e-6
-    assert base.pose[0] + config.radius_m >= 1.0 - 2 * world.resolution_m
+    assert base.pose[0] + config.radius_m >= 1.0 - world.resolution_m
     assert base.velocity == (0.0, 0.0)
     # turning in place and backing off stay allowed
     drive(base, 0.0, 1.0, 1.0, t0=t)
@@ -184,6 +184,18 @@ def test_odometry_is_exact_without_noise_and_drifts_with_it(model, limits):
     assert compose(noisy.map_to_odom, noisy.odom_pose) == pytest.approx(noisy.pose)
     drift = np.subtract(noisy.map_to_odom, exact.map_to_odom)
     assert np.abs(drift).max() > 1e-3
+
+
+def test_static_clearance_is_exact_near_obstacles():
+    world = room([{"name": "box", "polygon": [[1.0, -1], [2, -1], [2, 1], [1, 1]]}])
+    clearance = StaticClearance(world.occupancy())
+    res = world.resolution_m
+    for x in (0.6, 0.73, 0.81, 0.9):
+        # the box's cells start at most 0.7 cell before its face (conservative rasterisation)
+        assert 1.0 - x - res <= clearance.distance(x, 0.0) <= 1.0 - x + 1e-9
+    assert clearance.distance(1.5, 0.0) == 0.0
+    assert clearance.distance(-9.0, 0.0) == 0.0          # off the map
+    assert clearance.distance(-2.0, 0.0) > 1.5
 
 
 def test_pose_algebra():

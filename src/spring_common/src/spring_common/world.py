@@ -199,9 +199,10 @@ class World:
     def occupancy(self, resolution_m: float | None = None) -> OccupancyGrid:
         """The static scene rasterised (cached per resolution; the array is read-only).
 
-        A cell is occupied when its centre lies inside a shape, or when a wall's centre line or a
-        polygon's outline passes within half a cell diagonal of it: thin shapes never vanish and
-        diagonal walls have no gaps (conservative by at most 0.7 cell).
+        A cell is occupied when its centre lies inside a shape, when a wall's centre line passes
+        within half a cell diagonal of its centre (diagonal walls have no gaps), or when a
+        polygon's outline passes strictly within half a cell of it (thin furniture never
+        vanishes; an outline on a cell edge adds no cell).
         """
         res = self.resolution_m if resolution_m is None else float(resolution_m)
         if not (math.isfinite(res) and res > 0):
@@ -287,7 +288,7 @@ def rasterise(
         rows, cols, centres = box
         hit = point_in_polygon(centres, poly)
         for a, b in zip(poly, np.roll(poly, -1, axis=0), strict=True):
-            hit |= segment_distance(centres, a, b) <= guard
+            hit |= segment_distance(centres, a, b) < 0.5 * resolution_m - 1e-9
         occ[rows, cols] |= hit
     data = np.where(occ, 100, 0).astype(np.uint8)
     data.flags.writeable = False

@@ -122,6 +122,10 @@ def test_rasterise_wall_and_polygon_cells():
     assert grid.is_occupied(-0.1, 0.5), "outside the map counts as occupied"
     # a wall row is 2 cells thick (0.2 m at 0.1 m), columns 0..10 (end cap within 0.1 m)
     assert grid.data[:, 5].sum() == 2 * 100
+    assert np.flatnonzero(grid.data[4]).tolist() == list(range(11)) + [13, 14, 15, 16]
+    # a box whose sides lie on cell edges covers exactly its cells
+    assert np.flatnonzero(grid.data[3]).tolist() == [13, 14, 15, 16]
+    assert np.flatnonzero(grid.data[:, 14]).tolist() == [3, 4, 5, 6]
 
 
 def test_thin_diagonal_wall_has_no_gap():

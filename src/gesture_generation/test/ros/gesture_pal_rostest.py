@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""rostest client: PAL's ARI v2 motions file, as it is, played on the fake ARI (gesture_pal_motions.test).
+
+The file loads under /play_motion/motions and its motions play through the /play_motion alias
+(the way ARI's own tools call them) with /joint_states following the trajectory; a goal while one
+plays is CONTROLLER_BUSY (busy_policy: reject) and leaves the playing one alone.
+"""
+
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+
+from gesture_generation.ros_testing import Recorder
+from spring_common.testing import wait_for
+from spring_nvb_msgs.msg import GestureAction, GestureGoal, GestureResult, PlayMotionAction, PlayMotionGoal, PlayMotionResult
+
+TRACKING_TOLERANCE_RAD = 0.1
+# A sample that covers the file's shapes: 12 joints (start_ari, bow), a reversed joint order
+# (shake_left lists the right arm first), head joints listed tilt first (head_up_down), a single
+# point at time 0 (alive_2), a first point after time 0 (alive_7).
+SAMPLE = ("start_ari", "nod", "head_up_down", "alive_2", "alive_7", "shake_left", "bow")
+
+
+class PalMotionsTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls) -> None:
+        rospy.init_node("gesture_pal_rostest")
+        cls.rec = Recorder()
+        cls.alias = actionlib.SimpleActionClient("/play_motion", PlayMotionAction)
+        assert cls.alias.wait_for_server(rospy.Duration(60.0)), "no /play_motion"
+        cls.gesture = actionlib.SimpleActionClient("/behaviour/gesture", GestureAction)
+        assert cls.gesture.wait_for_server(rospy.Duration(10.0)), "no /behaviour/gesture"
+        wait_for(lambda: cls.rec.position("head_1_joint") is not None, 20.0, "joint_states")
+
+    def test_the_whole_file_is_on_the_parameter_server(self) -> None:
+        motions = rospy.get_param("/play_motion/motions")
+        self.assertEqual(len(motions), 24)
+        self.assertEqual(motions["shake_left"]["joints"][0], "arm_right_1_joint")
+
+    def test_pal_motions_play_through_the_play_motion_alias(self) -> None:
+        motions = rospy.get_param("/play_motion/motions")
+        for name in SAMPLE:
+            with self.subTest(motion=name):
+                since = self.rec.mark()
+                self.alias.send_goal(PlayMotionGoal(motion_name=name, skip_planning=False))
+                self.assertTrue(self.alias.wait_for_result(rospy.Duration(40.0)), name)
+                result = self.alias.get_result()
+                self.assertEqual(self.alias.get_state(), GoalStatus.SUCCEEDED, result.error_string)
+                self.assertEqual(result.error_code, PlayMotionResult.SUCCEEDED)
+                error, where = self.rec.worst_tracking_error(since, self.rec.mark())
+                self.assertLess(error, TRACKING_TOLERANCE_RAD, f"{name}: {error:.3f} rad at {where}")
+                goal = dict(zip(motions[name]["joints"], motions[name]["points"][-1]["positions"]))
+                for joint, q in goal.items():
+                    self.assertAlmostEqual(self.rec.position(joint), q, delta=0.05, msg=joint)
+
+    def test_second_goal_is_controller_busy(self) -> None:
+        self.alias.send_goal(PlayMotionGoal(motion_name="look_around"))
+        wait_for(lambda: self.alias.get_state() == GoalStatus.ACTIVE, 5.0, "look_around active")
+        self.gesture.send_goal(GestureGoal(name="nod"))
+        self.assertTrue(self.gesture.wait_for_result(rospy.Duration(5.0)))
+        result = self.gesture.get_result()
+        self.assertEqual(self.gesture.get_state(), GoalStatus.ABORTED)
+        self.assertEqual(result.error_code, GestureResult.CONTROLLER_BUSY)
+        self.assertIn("busy playing 'look_around'", result.message)
+        self.assertTrue(self.alias.wait_for_result(rospy.Duration(30.0)))
+        self.assertEqual(self.alias.get_result().error_code, PlayMotionResult.SUCCEEDED)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("gesture_generation", "gesture_pal_motions", PalMotionsTest)

@@ -85,8 +85,8 @@ class TrackedPerson:
         return (self.x + self.vx * dt_s, self.y + self.vy * dt_s)
 
 
-def wrap_angle(a: float) -> float:
-    """Angle wrapped into [-pi, pi)."""
+def wrap_angle(a):
+    """Angle (float or numpy array, rad) wrapped into [-pi, pi)."""
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 

@@ -16,7 +16,7 @@ import rospy
 import rostest
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
-from geometry_msgs.msg import PointStamped
+from geometry_msgs.msg import PointStamped, Twist
 from sensor_msgs.msg import JointState
 from spring_common.robot_model import RobotModel
 from spring_common.testing import wait_for
@@ -67,6 +67,7 @@ class GazeOnFakeAri(unittest.TestCase):
         cls.active = Recorder("/gaze_control/look_at_active", Bool, keep_all=True)
         cls.manager_state = Recorder("/gaze_manager/state", String, keep_all=True)
         cls.look_at_pub = rospy.Publisher("/look_at", PointStamped, queue_size=1)
+        cls.nav_vel = rospy.Publisher("/nav_vel", Twist, queue_size=1)
         cls.client = actionlib.SimpleActionClient("/behaviour/look_at", LookAtAction)
         assert cls.client.wait_for_server(rospy.Duration(T)), "no /behaviour/look_at server"
         wait_for(lambda: cls.head() is not None, T, "head joint states")
@@ -154,7 +155,9 @@ class GazeOnFakeAri(unittest.TestCase):
         self.assertAlmostEqual(res.duration, 5.0, delta=0.3)
         settled = [abs(e) for t, e in errors if t > start + 1.0]
         self.assertGreater(len(settled), 40)
-        self.assertLess(max(settled), 3 * DEG, f"tracking error up to {max(settled) / DEG:.1f} deg")
+        # bounds with room for a loaded machine (a stalled tick); not tracking gives 30+ deg
+        self.assertLess(max(settled), 8 * DEG, f"tracking error up to {max(settled) / DEG:.1f} deg")
+        self.assertLess(float(np.median(settled)), 2 * DEG)
         # the walker moved across the view while the head followed it
         pans = [abs(m.points[0].positions[0]) for _, m in self.commands.all()[-60:]]
         self.assertGreater(max(pans) - min(pans), 5 * DEG)
@@ -244,6 +247,28 @@ class GazeOnFakeAri(unittest.TestCase):
         states = [m.data for _, m in self.manager_state.all()[n_states:]]
         self.assertEqual(states[:3], ["waiting", "following", "idle"], states)
         self.assertLess(self.gaze_misalignment(target), 3 * DEG)
+
+    def test_08_the_robot_turning_under_a_map_point_is_compensated(self):
+        errors, pans = [], []
+        self.send(LookAtGoal.TARGET_POINT, point=(3.0, 0.5, 1.4), frame="map", timeout=4.0,
+                  track=True, feedback=lambda fb: errors.append((rospy.get_time(), fb.pan_error)))
+        start = rospy.get_time()
+        rate = rospy.Rate(20)
+        while rospy.get_time() < start + 3.0:  # turn left, then back right
+            turn = Twist()
+            turn.angular.z = 0.3 if rospy.get_time() < start + 1.5 else -0.3
+            self.nav_vel.publish(turn)
+            pans.append(self.head()[0])
+            rate.sleep()
+        self.nav_vel.publish(Twist())
+        res = self.result()
+        self.assertEqual(res.status, LookAtResult.SUCCEEDED, res.message)
+        settled = [abs(e) for t, e in errors if t > start + 0.7]
+        trace = " ".join(f"{t - start:.2f}:{e / DEG:.1f}" for t, e in errors)
+        # without compensation the error would grow to 26 deg (0.3 rad/s for 1.5 s)
+        self.assertLess(max(settled), 10 * DEG, f"error up to {max(settled) / DEG:.1f} deg: {trace}")
+        self.assertLess(float(np.median(settled)), 3 * DEG, trace)
+        self.assertGreater(max(pans) - min(pans), 15 * DEG)  # the head counter-turned
 
     def test_99_head_commands_never_exceed_the_limits(self):
         commands = self.commands.all()

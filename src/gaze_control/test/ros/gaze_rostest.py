@@ -171,6 +171,17 @@ class GazeOnFakeAri(unittest.TestCase):
         centre[2] = 1.6  # standing face height
         self.assertLess(self.gaze_misalignment(centre), 3 * DEG)
 
+    def test_04b_person_walking_out_of_sight_is_lost(self):
+        # w2 walks on the robot's left to behind it: the head follows to its pan limit, the
+        # camera loses w2, the goal ends TARGET_LOST (within one loop of its walk)
+        wait_for(lambda: self.point_in_base("person_w2")[0] > 0.5, 2 * T, "walker w2 ahead")
+        self.send(LookAtGoal.TARGET_PERSON, "w2", timeout=0.0, track=True)
+        res = self.result(timeout=2 * T)
+        self.assertEqual(res.status, LookAtResult.TARGET_LOST, res.message)
+        self.assertIn("lost person 'w2'", res.message)
+        self.assertAlmostEqual(self.head()[0], self.model.joint("head_1_joint").upper,
+                               delta=2 * DEG)
+
     def test_05_bad_goals_are_invalid_and_the_server_lives_on(self):
         cases = [
             (dict(target_type=LookAtGoal.TARGET_PERSON, target_id="nobody"),

@@ -136,7 +136,7 @@ class FakeAri:
             return None
         cfg = people_config if people_config is not None else PeopleConfig()
         sim = PeopleSimulation(self.world, cfg.sim, rng)
-        perception = Perception(cfg.perception, rng)
+        perception = Perception(cfg.perception, rng, self.world.occupancy())  # line of sight
         publisher = PeoplePublisher(cfg.publisher, reference_frame=self.frames.map)
         self._people_t = rospy.Time.now().to_sec()
         self._people_t0 = self._people_t

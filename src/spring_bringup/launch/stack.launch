@@ -11,4 +11,5 @@
 
   <!-- behaviour generation and management -->
   <include file="$(find gaze_control)/launch/gaze.launch"/>
+  <include file="$(find interaction_manager)/launch/interaction_manager.launch"/>
 </launch>

@@ -1,0 +1,192 @@
+#!/usr/bin/env python3
+"""Benchmark of the social MPC's control step: reference (SLSQP + jax) vs fast (jitted) solver.
+
+The same closed-loop scenario for both, in one process, on one CPU core: the waiting-room world,
+the robot crossing the room from its west side to the doorway, with 5, 10 and 20 people (the
+world's people, then extra walkers looping across the room), simulated by the fake ARI's people
+model (social force, F-formation for the group). Printed per solver and people count: median and
+p95 time of one control step (social cost update + solve), closed-loop cost (the true stage cost
+of the executed steps, people where they really were), path length, time to the goal, closest
+distance to a person, then per people count `speed-up: X` (median step of the reference / fast).
+
+Run:  source devel/setup.bash && .venv/bin/python3 bench/mpc_step.py [--people 5 10 20]
+No asserts: it prints numbers.
+"""
+
+from __future__ import annotations
+
+import os
+
+# One CPU core, single-threaded XLA: set before jax is imported.
+os.environ.setdefault("XLA_FLAGS", "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1")
+try:
+    os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[-1]})
+except (AttributeError, OSError):
+    pass
+
+import argparse  # noqa: E402
+import math  # noqa: E402
+import time  # noqa: E402
+from dataclasses import replace  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
+from ari_fake_robot.people_sim import PeopleSimulation  # noqa: E402
+from spring_common.people import Posture  # noqa: E402
+from spring_common.robot_model import BaseLimits, RobotModel  # noqa: E402
+from spring_common.world import World  # noqa: E402
+
+from social_mpc_nav.config import NavConfig, RobotBounds  # noqa: E402
+from social_mpc_nav.grid import Grid, obstacle_cost  # noqa: E402
+from social_mpc_nav.model import step as unicycle_step  # noqa: E402
+from social_mpc_nav.mpc import StageCost  # noqa: E402
+from social_mpc_nav.navigator import Goal, Mode, Navigator, Observation, Target  # noqa: E402
+from social_mpc_nav.social import GroupState, PersonState, pack_groups, pack_people  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+BRINGUP = ROOT / "src" / "spring_bringup"
+START = (-5.0, 1.0, 0.0)
+GOAL = (3.2, 0.0, 0.0)  # the doorway ("entrance")
+DT = 0.1  # control period (s), the node's default 10 Hz
+MAX_STEPS = 450
+
+
+def robot_bounds() -> RobotBounds:
+    model = RobotModel.from_urdf((BRINGUP / "urdf" / "ari.urdf").read_text())
+    limits = BaseLimits.from_params(yaml.safe_load((BRINGUP / "config/robot/base.yaml").read_text()))
+    return RobotBounds.from_robot(limits, model.base_radius_m)
+
+
+def world_with(n_people: int, seed: int = 0) -> World:
+    """The waiting room with exactly ``n_people`` present: its own first, then loop walkers."""
+    data = yaml.safe_load((BRINGUP / "worlds" / "waiting_room.yaml").read_text())
+    present = [p for p in data["people"] if p.get("present", True)]
+    keep = present[:n_people]
+    ids = {p["id"] for p in keep}
+    data["groups"] = [g for g in data.get("groups", []) if set(g["members"]) <= ids]
+    data["events"] = []
+    rng = np.random.default_rng(seed)
+    extra = []
+    for k in range(n_people - len(keep)):
+        y = rng.uniform(-1.8, 3.2)
+        x0, x1 = rng.uniform(-5.0, -3.0), rng.uniform(0.5, 2.5)
+        a, b = ([x0, y], [x1, y + rng.uniform(-1.0, 1.0)])
+        if k % 2:
+            a, b = b, a
+        extra.append({"id": f"w{k}", "pose": [a[0], a[1], 0.0],
+                      "motion": {"type": "waypoints", "waypoints": [b, a],
+                                 "speed_mps": float(rng.uniform(0.5, 1.1)), "loop": True}})
+    data["people"] = keep + extra
+    return World.from_dict(data, source=f"waiting_room+{len(extra)} walkers")
+
+
+def observe(sim: PeopleSimulation) -> tuple[dict[str, PersonState], dict[str, tuple[str, ...]]]:
+    people = {p.id: PersonState(p.x, p.y, p.yaw, p.vx, p.vy, 0.0, p.posture == Posture.SITTING,
+                                p.id) for p in sim.ground_truth()}
+    return people, {g: tuple(m) for g, m in sim.groups().items()}
+
+
+SOLVERS = {  # name -> MpcParams overrides
+    "reference": {"solver": "reference", "reference_social": "grid"},
+    "slsqp-pred": {"solver": "reference", "reference_social": "predicted"},
+    "fast": {"solver": "fast"},
+}
+
+
+def groups_of(people: dict[str, PersonState], groups: dict[str, tuple[str, ...]]) -> list[GroupState]:
+    return [GroupState.from_members(g, [people[m] for m in ms if m in people])
+            for g, ms in groups.items() if any(m in people for m in ms)]
+
+
+def run(solver: str, n_people: int, bounds: RobotBounds) -> dict:
+    """One closed-loop run; times the social cost update (people packing, grid) + the solve."""
+    base = NavConfig()
+    cfg = replace(base, mpc=replace(base.mpc, **SOLVERS[solver]))
+    world = world_with(n_people)
+    occ = world.occupancy()
+    mask = Grid(occ.data >= 50, occ.origin_x, occ.origin_y, occ.resolution_m)
+    margin = bounds.radius_m + cfg.mpc.inflation_m
+    obstacles = Grid(obstacle_cost(mask.data, occ.resolution_m, margin), occ.origin_x,
+                     occ.origin_y, occ.resolution_m)
+    nav = Navigator(cfg, bounds)
+    stage = StageCost(cfg.mpc, cfg.social, bounds)
+    sim = PeopleSimulation(world, rng=np.random.default_rng(0))
+    clock = [0.0]
+
+    def timed(f):
+        def wrapper(*a, **k):
+            t0 = time.perf_counter()
+            out = f(*a, **k)
+            clock[0] += time.perf_counter() - t0
+            return out
+        return wrapper
+
+    nav.solver.solve = timed(nav.solver.solve)
+    nav._mpc_people, nav._mpc_groups = timed(nav._mpc_people), timed(nav._mpc_groups)
+    state = np.array(START)
+    goal = Goal(Target.POSE, Mode.GO_TO, pose=GOAL)
+    people, groups = observe(sim)
+    obs = Observation(0.0, tuple(state), people, groups, mask, obstacles)
+    rejected = nav.start(goal, obs)
+    if rejected is not None:
+        raise RuntimeError(f"scenario goal rejected: {rejected.message}")
+    nav.step(obs)  # compiles the jitted functions outside the measurement
+    nav.start(goal, obs)
+    step_times, cost, length, min_person = [], 0.0, 0.0, math.inf
+    outcome, t_end = None, math.nan
+    goal_vec = np.array([*GOAL, 1.0])
+    for k in range(MAX_STEPS):
+        t = k * DT
+        people, groups = observe(sim)
+        obs = Observation(t, tuple(state), people, groups, mask, obstacles)
+        u_prev = nav.u_prev.copy()
+        clock[0] = 0.0
+        cmd = nav.step(obs)
+        if cmd.phase == "moving":
+            step_times.append(clock[0])
+        u = np.array([cmd.v, cmd.omega])
+        cost += stage(state, u, u_prev, goal_vec, pack_people(list(people.values()), 64),
+                      pack_groups(groups_of(people, groups), 16), obstacles)
+        nxt = unicycle_step(state, u, DT)
+        length += float(np.hypot(*(nxt[:2] - state[:2])))
+        state = nxt
+        sim.step(t + DT, DT, robot_xy=state[:2], robot_radius_m=bounds.radius_m)
+        for p in people.values():
+            min_person = min(min_person, math.hypot(p.x - state[0], p.y - state[1]))
+        if cmd.outcome is not None:
+            outcome, t_end = cmd.outcome, t + DT
+            break
+    times = np.array(step_times) * 1e3
+    return {"median_ms": float(np.median(times)), "p95_ms": float(np.percentile(times, 95)),
+            "cost": cost, "length_m": length, "time_s": t_end,
+            "status": outcome.status.name if outcome else "NOT_DONE", "min_person_m": min_person,
+            "steps": len(times)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--people", type=int, nargs="+", default=[5, 10, 20])
+    parser.add_argument("--solvers", nargs="+", default=list(SOLVERS), choices=list(SOLVERS))
+    args = parser.parse_args()
+    bounds = robot_bounds()
+    print(f"cores: {sorted(os.sched_getaffinity(0))}; XLA_FLAGS={os.environ['XLA_FLAGS']}; "
+          f"load average {os.getloadavg()[0]:.2f}")
+    print(f"scenario: waiting_room, robot {START} -> {GOAL}, control period {DT} s; "
+          "reference = SLSQP + jax on the numpy social grid, slsqp-pred = SLSQP + jax on the fast "
+          "solver's objective, fast = jitted projected gradient")
+    for n in args.people:
+        res = {s: run(s, n, bounds) for s in args.solvers}
+        for s, r in res.items():
+            print(f"{n:2d} people  {s:10s}  step median {r['median_ms']:7.2f} ms  p95 "
+                  f"{r['p95_ms']:7.2f} ms  closed-loop cost {r['cost']:8.1f}  path "
+                  f"{r['length_m']:5.2f} m  time {r['time_s']:5.1f} s  closest person "
+                  f"{r['min_person_m']:.2f} m  {r['status']} ({r['steps']} steps)")
+        if "reference" in res and "fast" in res:
+            cost_ratio = res["fast"]["cost"] / res["reference"]["cost"]
+            print(f"{n:2d} people  closed-loop cost fast/reference: {cost_ratio:.3f}")
+            print(f"speed-up: {res['reference']['median_ms'] / res['fast']['median_ms']:.1f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,458 @@
+"""The navigation behaviours (go to, join, follow, guide) on top of the planner and the MPC.
+
+ROS-free: the node hands an `Observation` (time, robot pose, people, groups, maps) to
+`Navigator.step` at the control rate and gets a `Command` (velocities, feedback distance, and an
+`Outcome` when the goal ends). Goals are validated by `Navigator.start`, which returns an
+`Outcome` at once for a bad one (unknown id, non-finite pose, goal in an obstacle, no map).
+
+Modes:
+- GO_TO a pose: global path, line-of-sight waypoints, MPC; at the goal, turn in place to its yaw.
+- JOIN a person or group (GO_TO with a person/group target does the same): the approach pose
+  (`approach.approach_pose`), recomputed as people move, then face the target.
+- FOLLOW a person: keep ``follow_distance_m`` from them, facing them, until preempted or the
+  timeout (which ends the goal with SUCCEEDED: it is the requested duration).
+- GUIDE a person to a pose: go to the pose, slower when they fall behind, waiting when far.
+
+Safety: a step whose first predicted move would enter an obstacle margin deeper, or someone's
+intimate space, stops the forward motion; stale inputs stop the robot (the node aborts after a
+while).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import IntEnum
+
+import numpy as np
+
+from social_mpc_nav import social
+from social_mpc_nav.approach import ApproachResult, approach_pose
+from social_mpc_nav.config import NavConfig, RobotBounds
+from social_mpc_nav.global_path import GlobalPlanner, Path, PlanningError
+from social_mpc_nav.grid import Grid
+from social_mpc_nav.mpc import Problem, make_solver
+from social_mpc_nav.social import GroupState, PersonState, wrap_angle
+
+
+class Status(IntEnum):
+    """spring_nvb_msgs/NavigateResult status codes."""
+
+    SUCCEEDED = 0
+    TIMED_OUT = 1
+    PREEMPTED = 2
+    INVALID_GOAL = 3
+    UNREACHABLE = 4
+    TARGET_LOST = 5
+    FAILED = 6
+
+
+class Target(IntEnum):
+    POSE = 0
+    PERSON = 1
+    GROUP = 2
+
+
+class Mode(IntEnum):
+    GO_TO = 0
+    JOIN = 1
+    FOLLOW = 2
+    GUIDE = 3
+
+
+@dataclass(frozen=True)
+class Goal:
+    """A Navigate goal with its pose already in ``map`` (the node transforms base_footprint)."""
+
+    target: Target
+    mode: Mode
+    target_id: str = ""
+    pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    timeout_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class Outcome:
+    status: Status
+    message: str
+
+
+@dataclass
+class Observation:
+    """What the node knows at ``t_s``: fresh inputs only (None/empty when stale or missing)."""
+
+    t_s: float
+    robot: tuple[float, float, float] | None
+    people: dict[str, PersonState] = field(default_factory=dict)
+    groups: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    static_mask: Grid | None = None  # the global map's obstacles (bool)
+    obstacles: Grid | None = None  # F_obs of static and dynamic obstacles
+
+
+@dataclass
+class Command:
+    v: float
+    omega: float
+    distance: float = math.nan
+    outcome: Outcome | None = None
+    phase: str = ""
+
+
+class Navigator:
+    """One goal at a time; `start`, then `step` at the control rate until an outcome."""
+
+    def __init__(self, config: NavConfig, bounds: RobotBounds):
+        self.cfg, self.bounds = config, bounds
+        self.planner = GlobalPlanner(config.planner, bounds.radius_m)
+        self.solver = make_solver(config.mpc, config.social, bounds)
+        self.goal: Goal | None = None
+        self.u_prev = np.zeros(2)
+        self._reset_goal_state()
+
+    # -- goal life cycle ------------------------------------------------------------------
+    def _reset_goal_state(self) -> None:
+        self.t_start = 0.0
+        self.path: Path | None = None
+        self.wp_index = 0
+        self.t_plan = -math.inf
+        self.plan_goal: tuple[float, float] | None = None
+        self.final: tuple[float, float, float] | None = None
+        self.approach: ApproachResult | None = None
+        self.t_approach = -math.inf
+        self.rotating = False
+        self.target_last_seen = 0.0
+        self.best_distance = math.inf
+        self.t_progress = 0.0
+        self.t_stale = None
+
+    def start(self, goal: Goal, obs: Observation) -> Outcome | None:
+        """Validate and accept ``goal``; an `Outcome` (and no goal) if it is rejected."""
+        self.goal = None
+        self._reset_goal_state()
+        self.solver.reset()
+        bad = self._validate(goal, obs)
+        if bad is not None:
+            return bad
+        self.goal = goal
+        self.t_start = self.t_progress = self.target_last_seen = obs.t_s
+        if goal.target == Target.POSE and goal.mode != Mode.FOLLOW:
+            try:
+                self.planner.check_goal(obs.static_mask, goal.pose[:2])
+                if obs.robot is not None:
+                    self._plan(obs, goal.pose[:2])
+            except PlanningError as err:
+                self.goal = None
+                status = Status.INVALID_GOAL if err.kind == "invalid" else Status.UNREACHABLE
+                return Outcome(status, str(err))
+        elif self._needs_approach(goal):
+            self._update_approach(obs, force=True)
+            if self.approach.pose is None and self.cfg.approach.on_no_pose == "abort":
+                self.goal = None
+                return Outcome(Status.UNREACHABLE, f"no approach pose for {self._target_name()}: "
+                               f"{self.approach.reason}")
+        return None
+
+    def cancel(self) -> None:
+        self.goal = None
+
+    def _validate(self, goal: Goal, obs: Observation) -> Outcome | None:
+        if not all(math.isfinite(v) for v in (*goal.pose, goal.timeout_s)):
+            return Outcome(Status.INVALID_GOAL, f"non-finite pose or timeout: pose={goal.pose}, "
+                           f"timeout={goal.timeout_s}")
+        if goal.timeout_s < 0:
+            return Outcome(Status.INVALID_GOAL, f"timeout {goal.timeout_s} s is negative (0 = none)")
+        if obs.static_mask is None:
+            return Outcome(Status.FAILED, "no map received yet on /map")
+        if goal.mode == Mode.FOLLOW and goal.target != Target.PERSON:
+            return Outcome(Status.INVALID_GOAL, "FOLLOW needs a person target (TARGET_PERSON)")
+        if goal.mode == Mode.GUIDE and not goal.target_id:
+            return Outcome(Status.INVALID_GOAL, "GUIDE needs target_id: the person to guide")
+        if goal.target == Target.GROUP and goal.mode in (Mode.FOLLOW, Mode.GUIDE):
+            return Outcome(Status.INVALID_GOAL, f"{goal.mode.name} does not take a group target")
+        if goal.target == Target.PERSON or goal.mode == Mode.GUIDE:
+            if goal.target_id not in obs.people:
+                known = ", ".join(sorted(obs.people)) or "none"
+                return Outcome(Status.INVALID_GOAL,
+                               f"unknown person '{goal.target_id}'; tracked persons: {known}")
+        if goal.target == Target.GROUP:
+            members = [m for m in obs.groups.get(goal.target_id, ()) if m in obs.people]
+            if not members:
+                known = ", ".join(sorted(obs.groups)) or "none"
+                return Outcome(Status.INVALID_GOAL,
+                               f"unknown group '{goal.target_id}'; tracked groups: {known}")
+        if obs.robot is None:
+            return Outcome(Status.FAILED, "the robot's pose (TF map -> base_footprint) is unavailable")
+        return None
+
+    def _needs_approach(self, goal: Goal) -> bool:
+        return goal.target in (Target.PERSON, Target.GROUP) and goal.mode in (Mode.GO_TO, Mode.JOIN)
+
+    def _target_name(self) -> str:
+        g = self.goal
+        return {Target.PERSON: f"person '{g.target_id}'", Target.GROUP: f"group '{g.target_id}'",
+                Target.POSE: "the pose"}[g.target]
+
+    # -- the control step -----------------------------------------------------------------
+    def step(self, obs: Observation) -> Command:
+        """One control step: velocities (zero when idle or stale) and the outcome when done."""
+        if self.goal is None:
+            return self._stop()
+        goal, cfg = self.goal, self.cfg
+        elapsed = obs.t_s - self.t_start
+        if obs.robot is None or obs.obstacles is None or obs.static_mask is None:
+            what = "robot pose (TF)" if obs.robot is None else "map"
+            self.t_stale = obs.t_s if self.t_stale is None else self.t_stale
+            if obs.t_s - self.t_stale > cfg.node.stale_abort_s:
+                return self._end(Status.FAILED, f"no fresh {what} for {obs.t_s - self.t_stale:.1f} s")
+            return self._stop(phase=f"waiting for {what}")
+        self.t_stale = None
+        if goal.timeout_s > 0 and elapsed > goal.timeout_s:
+            if goal.mode == Mode.FOLLOW:
+                return self._end(Status.SUCCEEDED, f"followed '{goal.target_id}' for "
+                                 f"{goal.timeout_s:.1f} s", self._distance(obs))
+            return self._end(Status.TIMED_OUT, f"timeout of {goal.timeout_s:.1f} s reached, "
+                             f"{self._distance(obs):.2f} m from {self._target_name()}",
+                             self._distance(obs))
+        lost = self._check_target(obs)
+        if lost is not None:
+            return lost
+        final, heading = self._final_goal(obs)
+        if final is None:  # JOIN with no approach pose, waiting
+            return self._stop(phase=f"waiting for an approach pose: {self.approach.reason}")
+        self.final = final
+        dist = self._distance(obs)
+        # progress watchdog (not in FOLLOW, where the target may stand still next to us)
+        if dist < self.best_distance - 0.1:
+            self.best_distance, self.t_progress = dist, obs.t_s
+        elif goal.mode != Mode.FOLLOW and obs.t_s - self.t_progress > cfg.modes.stuck_timeout_s:
+            return self._end(Status.UNREACHABLE, f"no progress towards {self._target_name()} for "
+                             f"{cfg.modes.stuck_timeout_s:.0f} s ({dist:.2f} m left)", dist)
+        pos_err = math.hypot(final[0] - obs.robot[0], final[1] - obs.robot[1])
+        tol = cfg.modes.join_tolerance_m if self._needs_approach(goal) else cfg.modes.goal_tolerance_m
+        if goal.mode == Mode.FOLLOW:
+            tol = 0.25
+        if pos_err < tol or (self.rotating and pos_err < 2 * tol):
+            self.rotating = True
+            yaw_err = wrap_angle(final[2] - obs.robot[2])
+            if abs(yaw_err) < cfg.modes.yaw_tolerance_rad:
+                if goal.mode == Mode.FOLLOW:
+                    return self._command(0.0, 0.0, dist, phase="following (in place)")
+                return self._end(Status.SUCCEEDED, f"reached {self._target_name()} "
+                                 f"({pos_err:.2f} m, {abs(yaw_err):.2f} rad)", dist)
+            w = float(np.clip(cfg.modes.rotate_gain * yaw_err, -self.bounds.omega_max,
+                              self.bounds.omega_max))
+            return self._command(0.0, w, dist, phase="turning")
+        self.rotating = False
+        try:
+            target = self._waypoint(obs, final)
+        except PlanningError as err:
+            if goal.mode in (Mode.FOLLOW, Mode.GUIDE) or self._needs_approach(goal):
+                return self._stop(dist, phase=f"no path yet: {err}")
+            status = Status.INVALID_GOAL if err.kind == "invalid" else Status.UNREACHABLE
+            return self._end(status, str(err), dist)
+        is_final = math.hypot(target[0] - final[0], target[1] - final[1]) < 1e-6
+        mpc_goal = np.array([target[0], target[1], final[2], 1.0 if (is_final and heading) else 0.0])
+        people = self._mpc_people(obs)
+        groups = self._mpc_groups(obs)
+        problem = Problem(np.asarray(obs.robot, float), self.u_prev.copy(), mpc_goal, people,
+                          groups, obs.obstacles)
+        sol = self.solver.solve(problem)
+        v, w = sol.controls[0]
+        v = self._guide_limit(obs, v)
+        v = self._safety(obs, v, w)
+        return self._command(v, w, dist, phase="moving")
+
+    # -- helpers ---------------------------------------------------------------------------
+    def _stop(self, distance: float = math.nan, phase: str = "idle") -> Command:
+        self.u_prev = np.zeros(2)
+        return Command(0.0, 0.0, distance, None, phase)
+
+    def _end(self, status: Status, message: str, distance: float = math.nan) -> Command:
+        self.goal = None
+        cmd = self._stop(distance, phase="done")
+        cmd.outcome = Outcome(status, message)
+        return cmd
+
+    def _command(self, v: float, w: float, distance: float, phase: str) -> Command:
+        """Clamp to the base limits and to one step of acceleration (a stop is always allowed)."""
+        dt = 1.0 / self.cfg.node.rate_hz
+        v, w = self.bounds.clamp(float(v), float(w))
+        dv, dw = self.bounds.accel_lin * dt, self.bounds.accel_ang * dt
+        v = float(np.clip(v, self.u_prev[0] - dv, self.u_prev[0] + dv)) if v != 0.0 else 0.0
+        w = float(np.clip(w, self.u_prev[1] - dw, self.u_prev[1] + dw))
+        self.u_prev = np.array([v, w])
+        return Command(v, w, distance, None, phase)
+
+    def _check_target(self, obs: Observation) -> Command | None:
+        goal = self.goal
+        if goal.target == Target.PERSON or goal.mode == Mode.GUIDE:
+            seen = goal.target_id in obs.people
+        elif goal.target == Target.GROUP:
+            seen = any(m in obs.people for m in obs.groups.get(goal.target_id, ()))
+        else:
+            return None
+        if seen:
+            self.target_last_seen = obs.t_s
+            return None
+        if obs.t_s - self.target_last_seen > self.cfg.node.person_timeout_s:
+            return self._end(Status.TARGET_LOST, f"lost {self._target_name() if goal.target != Target.POSE else repr(goal.target_id)}: "
+                             f"not seen for {obs.t_s - self.target_last_seen:.1f} s")
+        return None
+
+    def _group(self, obs: Observation, group_id: str) -> tuple[GroupState, list[PersonState]]:
+        members = [obs.people[m] for m in obs.groups.get(group_id, ()) if m in obs.people]
+        return GroupState.from_members(group_id, members), members
+
+    def _all_groups(self, obs: Observation) -> list[GroupState]:
+        out = []
+        for gid, ids in obs.groups.items():
+            members = [obs.people[m] for m in ids if m in obs.people]
+            if len(members) >= 2:
+                out.append(GroupState.from_members(gid, members))
+        return out
+
+    def _update_approach(self, obs: Observation, force: bool = False) -> None:
+        if not force and obs.t_s - self.t_approach < self.cfg.planner.replan_period_s:
+            return
+        goal = self.goal
+        robot_xy = obs.robot[:2] if obs.robot else (0.0, 0.0)
+        if goal.target == Target.GROUP:
+            target, members = self._group(obs, goal.target_id)
+        else:
+            if goal.target_id not in obs.people:
+                return
+            target = obs.people[goal.target_id]
+            members = [target]
+        others = [p for pid, p in obs.people.items() if p not in members]
+        groups = self._all_groups(obs)
+
+        def free(x: float, y: float) -> bool:
+            return obs.obstacles is None or obs.obstacles.value(x, y, outside=1.0) <= 0.0
+
+        self.approach = approach_pose(target, members, groups, robot_xy, self.cfg.approach,
+                                      self.cfg.social, others, free)
+        self.t_approach = obs.t_s
+
+    def _final_goal(self, obs: Observation) -> tuple[tuple[float, float, float] | None, bool]:
+        """The pose to end at now (it moves with people), and whether its yaw matters."""
+        goal = self.goal
+        if self._needs_approach(goal):
+            self._update_approach(obs)
+            return (self.approach.pose if self.approach else None), True
+        if goal.mode == Mode.FOLLOW:
+            p = obs.people[goal.target_id]
+            rx, ry = obs.robot[:2]
+            d = math.hypot(rx - p.x, ry - p.y)
+            k = self.cfg.modes.follow_distance_m / max(d, 1e-6)
+            gx, gy = p.x + k * (rx - p.x), p.y + k * (ry - p.y)
+            return (gx, gy, math.atan2(p.y - gy, p.x - gx)), True
+        return goal.pose, True
+
+    def _distance(self, obs: Observation) -> float:
+        """Distance to the target (the pose, the approach pose, the followed person)."""
+        if obs.robot is None:
+            return math.nan
+        goal = self.goal
+        if goal.mode == Mode.FOLLOW and goal.target_id in obs.people:
+            p = obs.people[goal.target_id]
+            return math.hypot(p.x - obs.robot[0], p.y - obs.robot[1])
+        ref = self.final or (goal.pose if goal.target == Target.POSE else None)
+        if ref is None:
+            return math.nan
+        return math.hypot(ref[0] - obs.robot[0], ref[1] - obs.robot[1])
+
+    def _plan(self, obs: Observation, goal_xy: tuple[float, float]) -> None:
+        self.path = self.planner.plan(obs.static_mask, obs.robot[:2], goal_xy)
+        self.wp_index = 0
+        self.t_plan = obs.t_s
+        self.plan_goal = tuple(goal_xy)
+
+    def _waypoint(self, obs: Observation, final: tuple[float, float, float]) -> tuple[float, float]:
+        """The farthest waypoint of the global path in line of sight of the robot (replanned when
+        the goal moved, periodically, or when the current one is hidden)."""
+        robot_xy = obs.robot[:2]
+        moved = (self.plan_goal is None
+                 or math.hypot(final[0] - self.plan_goal[0], final[1] - self.plan_goal[1]) > 0.25)
+        if (self.path is None or moved
+                or obs.t_s - self.t_plan > self.cfg.planner.replan_period_s):
+            self._plan(obs, final[:2])
+        wps = self.path.waypoints
+        best = None
+        for i in range(len(wps) - 1, self.wp_index - 1, -1):
+            if (math.hypot(*(wps[i] - robot_xy)) <= self.cfg.planner.waypoint_max_m
+                    and self.planner.visible(obs.static_mask, robot_xy, tuple(wps[i]))):
+                best = i
+                break
+        if best is None:
+            best = self.wp_index
+        self.wp_index = best
+        if (best < len(wps) - 1
+                and math.hypot(*(wps[best] - robot_xy)) < self.cfg.planner.waypoint_reached_m):
+            self.wp_index = best + 1
+        return float(wps[self.wp_index][0]), float(wps[self.wp_index][1])
+
+    def _mpc_people(self, obs: Observation) -> np.ndarray:
+        """The people nearest to the robot (at most ``max_people``), packed; in JOIN, the target's
+        personal spaces are weakened near the approach pose so the robot can arrive there."""
+        rx, ry = obs.robot[:2]
+        people = sorted(obs.people.values(), key=lambda p: math.hypot(p.x - rx, p.y - ry))
+        people = people[: self.cfg.mpc.max_people]
+        packed = social.pack_people(people, self.cfg.mpc.max_people, self.cfg.social.sitting_scale)
+        release = self._release_targets(obs)
+        for i, p in enumerate(people):
+            if p.id in release:
+                packed[i, social.PMASK] = self.cfg.modes.join_target_weight
+        return packed
+
+    def _mpc_groups(self, obs: Observation) -> np.ndarray:
+        rx, ry = obs.robot[:2]
+        groups = sorted(self._all_groups(obs), key=lambda g: math.hypot(g.cx - rx, g.cy - ry))
+        groups = groups[: self.cfg.mpc.max_groups]
+        packed = social.pack_groups(groups, self.cfg.mpc.max_groups, self.cfg.social.group_sigma_scale)
+        if self.goal.target == Target.GROUP and self._release_targets(obs):
+            for i, g in enumerate(groups):
+                if g.id == self.goal.target_id:
+                    packed[i, social.GMASK] = self.cfg.modes.join_target_weight
+        return packed
+
+    def _release_targets(self, obs: Observation) -> set[str]:
+        goal = self.goal
+        if not self._needs_approach(goal) or self.final is None:
+            return set()
+        if math.hypot(self.final[0] - obs.robot[0], self.final[1] - obs.robot[1]) > \
+                self.cfg.modes.join_release_m:
+            return set()
+        if goal.target == Target.PERSON:
+            return {goal.target_id}
+        return set(obs.groups.get(goal.target_id, ()))
+
+    def _guide_limit(self, obs: Observation, v: float) -> float:
+        goal = self.goal
+        if goal.mode != Mode.GUIDE or goal.target_id not in obs.people:
+            return v
+        p = obs.people[goal.target_id]
+        d = math.hypot(p.x - obs.robot[0], p.y - obs.robot[1])
+        if d > self.cfg.modes.guide_wait_distance_m:
+            return 0.0
+        if d > self.cfg.modes.guide_slow_distance_m:
+            return min(v, self.cfg.modes.guide_slow_factor * self.bounds.v_max)
+        return v
+
+    def _safety(self, obs: Observation, v: float, w: float) -> float:
+        """Zero forward speed if the next move goes deeper into an obstacle's margin (within the
+        robot's radius) or into someone's intimate space."""
+        if v == 0.0:
+            return v
+        x, y, th = obs.robot
+        dt = 2.0 / self.cfg.node.rate_hz
+        nx, ny = x + dt * v * math.cos(th), y + dt * v * math.sin(th)
+        inflation = self.cfg.mpc.inflation_m
+        now_c, next_c = obs.obstacles.value(x, y, 1.0), obs.obstacles.value(nx, ny, 1.0)
+        if next_c > inflation and next_c > now_c:
+            return 0.0
+        r = self.cfg.modes.intimate_radius_m + self.bounds.radius_m
+        for p in obs.people.values():
+            d_next = math.hypot(p.x - nx, p.y - ny)
+            if d_next < r and d_next < math.hypot(p.x - x, p.y - y):
+                return 0.0
+        return v

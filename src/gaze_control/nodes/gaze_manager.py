@@ -4,11 +4,11 @@ Parameters: config/gaze_manager.yaml."""
 
 import rospy
 import tf2_ros
-
-from gaze_control.config import GazeManagerNodeConfig
 from gaze_control.geometry import HeadKinematics
 from gaze_control.ros_gaze_manager import GazeManagerNode
 from spring_common.ros_robot import load_frames, load_robot_model
+
+from gaze_control.config import GazeManagerNodeConfig
 
 
 def main() -> None:

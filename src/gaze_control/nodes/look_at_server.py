@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
-"""The /behaviour/look_at action server (spring_nvb_msgs/LookAt). Parameters: config/look_at.yaml."""
+"""The /behaviour/look_at action server (spring_nvb_msgs/LookAt).
+Parameters: config/look_at.yaml."""
 
 import rospy
 import tf2_ros
-
-from gaze_control.config import LookAtServerConfig
 from gaze_control.geometry import HeadKinematics
 from gaze_control.ros_look_at import LookAtServer
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_frames, load_robot_model
+
+from gaze_control.config import LookAtServerConfig
 
 
 def main() -> None:

@@ -17,7 +17,8 @@ from gaze_control.task import TaskConfig
 def _check_keys(params: Mapping[str, Any], allowed: set[str], where: str) -> None:
     unknown = set(params) - allowed
     if unknown:
-        raise ValueError(f"{where}: unknown parameter(s) {sorted(unknown)}; known: {sorted(allowed)}")
+        raise ValueError(f"{where}: unknown parameter(s) {sorted(unknown)}; "
+                         f"known: {sorted(allowed)}")
 
 
 def _build(cls: type, params: Mapping[str, Any] | None, where: str) -> Any:

@@ -158,7 +158,8 @@ class HeadController:
             rate_pan = (target.pan - self._last_setpoint.pan) / dt
             rate_tilt = (target.tilt - self._last_setpoint.tilt) / dt
             # low-pass: setpoints come from noisy TF; jumps (new targets) are not rates to follow
-            self._rate = (0.7 * self._rate[0] + 0.3 * rate_pan, 0.7 * self._rate[1] + 0.3 * rate_tilt)
+            self._rate = (0.7 * self._rate[0] + 0.3 * rate_pan,
+                          0.7 * self._rate[1] + 0.3 * rate_tilt)
             ff_pan, ff_tilt = (self.config.feedforward * r for r in self._rate)
         self._last_setpoint = target
         u_pan = self._pan_pid.update(target.pan - current.pan, dt, ff_pan)
@@ -170,7 +171,7 @@ class HeadController:
 
 
 class SimulatedHead:
-    """A head that follows streamed trajectory points, like the fake ARI's controller (tests, bench).
+    """A head following streamed trajectory points, like the fake ARI's controller (for tests).
 
     Each command is followed at constant velocity toward its point, capped by the joint's velocity
     limit and its position limits; ``delay_steps`` ticks of transport delay model the loop

@@ -1,8 +1,8 @@
 """Target to pan/tilt geometry of the head, on the kinematic chain of the robot description.
 
-The chain root (``base_footprint``) -> pan joint -> tilt joint -> gaze link (``sellion_link``, between
-the eyes) is read from the URDF through :class:`spring_common.robot_model.RobotModel`, so offsets,
-axes and limits are never literals. A target point ``p`` (in the root frame) is looked at when the
+The chain root (``base_footprint``) -> pan joint -> tilt joint -> gaze link (``sellion_link``,
+between the eyes) is read from the URDF through :class:`spring_common.robot_model.RobotModel`,
+so offsets, axes and limits are never literals. A target point ``p`` (in the root frame) is looked at when the
 gaze link's x axis points at it. Its direction seen from the gaze link gives the *gaze error*::
 
     yaw_err   = atan2(p_y, p_x)                 (positive: target to the left)
@@ -26,7 +26,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-
 from spring_common.robot_model import Joint, RobotModel, RobotModelError
 
 

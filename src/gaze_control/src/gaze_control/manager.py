@@ -50,10 +50,11 @@ class ManagerConfig:
             if not (math.isfinite(value) and 0.0 < value < math.pi / 2):
                 raise ValueError(f"{name}: {value!r} must be in (0, pi/2) rad")
         if not (math.isfinite(self.follow_delay_s) and self.follow_delay_s >= 0.0):
-            raise ValueError(f"follow_delay_s: {self.follow_delay_s!r} must be a finite number >= 0")
+            raise ValueError(f"follow_delay_s: {self.follow_delay_s!r} must be a finite "
+                             "number >= 0")
         if self.follow_threshold_rad > self.eye_range_rad:
-            raise ValueError(f"follow_threshold_rad ({self.follow_threshold_rad!r}) must not exceed "
-                             f"eye_range_rad ({self.eye_range_rad!r})")
+            raise ValueError(f"follow_threshold_rad ({self.follow_threshold_rad!r}) must not "
+                             f"exceed eye_range_rad ({self.eye_range_rad!r})")
         if self.recenter_tolerance_rad >= self.follow_threshold_rad:
             raise ValueError(f"recenter_tolerance_rad ({self.recenter_tolerance_rad!r}) must be "
                              f"below follow_threshold_rad ({self.follow_threshold_rad!r})")

@@ -18,6 +18,7 @@ import numpy as np
 import rospy
 import tf2_ros
 from geometry_msgs.msg import PointStamped
+from spring_common.robot_model import Frames
 from std_msgs.msg import Bool, String
 
 from gaze_control.config import GazeManagerNodeConfig
@@ -32,7 +33,6 @@ from gaze_control.ros_common import (
     HeadState,
     apply_transform,
 )
-from spring_common.robot_model import Frames
 
 
 class GazeManagerNode:

@@ -17,6 +17,8 @@ import numpy as np
 import rospy
 import tf2_ros
 from geometry_msgs.msg import PointStamped
+from spring_common.robot_model import Frames
+from spring_common.ros_people import PeopleListener
 from std_msgs.msg import Bool
 
 from gaze_control.config import LookAtServerConfig
@@ -32,8 +34,6 @@ from gaze_control.ros_common import (
 )
 from gaze_control.targets import group_target, person_face
 from gaze_control.task import GoalSpec, LookAtTask, Outcome, Status, TargetType, validate_goal
-from spring_common.robot_model import Frames
-from spring_common.ros_people import PeopleListener
 from spring_nvb_msgs.msg import LookAtAction, LookAtFeedback, LookAtGoal, LookAtResult
 
 ACTION = "/behaviour/look_at"

@@ -1,8 +1,9 @@
 """The lifecycle of one LookAt goal, ROS-free: validation, control ticks, and how it ends.
 
 The ROS adapter resolves the target each tick (TF, people) into a point in the robot's base frame,
-or ``None`` when it is unavailable, reads the head's joint angles, and calls :meth:`LookAtTask.tick`;
-the task answers with the command to send, the feedback, and an :class:`Outcome` once it is over.
+or ``None`` when it is unavailable, reads the head's joint angles, and calls
+:meth:`LookAtTask.tick`; the task answers with the command to send, the feedback, and an
+:class:`Outcome` once it is over.
 
 How a goal ends (``Status`` mirrors spring_nvb_msgs/LookAtResult):
 - not ``track``: SUCCEEDED once both errors stay within ``tolerance_rad`` for ``settle_ticks``
@@ -172,7 +173,8 @@ class LookAtTask:
         reason = "not available"
         if target is not None:
             try:
-                ideal = self.controller.kin.solve(np.asarray(target, dtype=float), start=self._ideal)
+                ideal = self.controller.kin.solve(np.asarray(target, dtype=float),
+                                                  start=self._ideal)
             except GazeGeometryError as err:
                 reason = str(err)
         if ideal is None:
@@ -213,5 +215,6 @@ class LookAtTask:
             else:
                 out = self._end(Status.TIMED_OUT,
                                 f"not aligned with {what} after {goal.timeout_s:.1f} s (pan error "
-                                f"{_deg(self.errors[0])}, tilt error {_deg(self.errors[1])})", now_s)
+                                f"{_deg(self.errors[0])}, tilt error {_deg(self.errors[1])})",
+                                now_s)
         return Tick(command, *self.errors, out)

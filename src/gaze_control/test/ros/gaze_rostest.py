@@ -16,6 +16,7 @@ import rospy
 import rostest
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
+from gaze_control.geometry import HeadKinematics
 from geometry_msgs.msg import PointStamped, Twist
 from sensor_msgs.msg import JointState
 from spring_common.robot_model import RobotModel
@@ -23,7 +24,6 @@ from spring_common.testing import wait_for
 from std_msgs.msg import Bool, String
 from trajectory_msgs.msg import JointTrajectory
 
-from gaze_control.geometry import HeadKinematics
 from spring_nvb_msgs.msg import LookAtAction, LookAtGoal, LookAtResult
 
 T = 20.0  # timeout of every wait (s)
@@ -247,7 +247,8 @@ class GazeOnFakeAri(unittest.TestCase):
             gaze = self.point_in_base("current_gaze_target")
             eyes = self.point_in_base("sellion_link")
             a, b = gaze - eyes, target - eyes
-            return math.acos(np.clip(a @ b / np.linalg.norm(a) / np.linalg.norm(b), -1, 1)) < 2 * DEG
+            cos = a @ b / np.linalg.norm(a) / np.linalg.norm(b)
+            return math.acos(np.clip(cos, -1, 1)) < 2 * DEG
 
         wait_for(eyes_on_target, T, "eyes on the /look_at target")
         # the eyes got there while the head had not moved
@@ -277,7 +278,8 @@ class GazeOnFakeAri(unittest.TestCase):
         settled = [abs(e) for t, e in errors if t > start + 0.7]
         trace = " ".join(f"{t - start:.2f}:{e / DEG:.1f}" for t, e in errors)
         # without compensation the error would grow to 26 deg (0.3 rad/s for 1.5 s)
-        self.assertLess(max(settled), 10 * DEG, f"error up to {max(settled) / DEG:.1f} deg: {trace}")
+        self.assertLess(max(settled), 10 * DEG,
+                        f"error up to {max(settled) / DEG:.1f} deg: {trace}")
         self.assertLess(float(np.median(settled)), 3 * DEG, trace)
         self.assertGreater(max(pans) - min(pans), 15 * DEG)  # the head counter-turned
 

@@ -3,7 +3,6 @@
 from pathlib import Path
 
 import pytest
-
 from gaze_control.control import ControllerConfig, HeadController
 from gaze_control.geometry import HeadKinematics
 from spring_common.robot_model import RobotModel

@@ -3,7 +3,6 @@
 import math
 
 import pytest
-
 from gaze_control.control import (
     ControllerConfig,
     HeadController,

@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-
 from gaze_control.geometry import GazeGeometryError, HeadKinematics, direction_angles
 from spring_common.robot_model import RobotModelError
 

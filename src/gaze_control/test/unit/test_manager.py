@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-
 from gaze_control.control import ControllerConfig, HeadController, PidGains, SimulatedHead
 from gaze_control.manager import GazeManager, ManagerConfig, ManagerState
 

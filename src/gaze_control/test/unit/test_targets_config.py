@@ -5,10 +5,10 @@ import math
 import pytest
 import yaml
 from conftest import CONFIG
-
-from gaze_control.config import GazeManagerNodeConfig, LookAtServerConfig
 from gaze_control.targets import FaceHeights, group_target
 from spring_common.people import Posture, TrackedPerson
+
+from gaze_control.config import GazeManagerNodeConfig, LookAtServerConfig
 
 PEOPLE = {
     "a": TrackedPerson("a", 2.0, 1.0, 0.0),

@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-
 from gaze_control.control import SimulatedHead
 from gaze_control.task import GoalSpec, LookAtTask, Status, TargetType, TaskConfig, validate_goal
 

@@ -15,7 +15,8 @@ from actionlib_msgs.msg import GoalStatus
 
 from gesture_generation.ros_testing import Recorder
 from spring_common.testing import wait_for
-from spring_nvb_msgs.msg import GestureAction, GestureGoal, GestureResult, PlayMotionAction, PlayMotionGoal, PlayMotionResult
+from spring_nvb_msgs.msg import (
+    GestureAction, GestureGoal, GestureResult, PlayMotionAction, PlayMotionGoal, PlayMotionResult)
 
 TRACKING_TOLERANCE_RAD = 0.1
 # A sample that covers the file's shapes: 12 joints (start_ari, bow), a reversed joint order
@@ -41,20 +42,29 @@ class PalMotionsTest(unittest.TestCase):
         self.assertEqual(motions["shake_left"]["joints"][0], "arm_right_1_joint")
 
     def test_pal_motions_play_through_the_play_motion_alias(self) -> None:
+        # failures are gathered and reported together (rosunit's XML loses subTest messages)
         motions = rospy.get_param("/play_motion/motions")
+        failures = []
         for name in SAMPLE:
-            with self.subTest(motion=name):
-                since = self.rec.mark()
-                self.alias.send_goal(PlayMotionGoal(motion_name=name, skip_planning=False))
-                self.assertTrue(self.alias.wait_for_result(rospy.Duration(40.0)), name)
-                result = self.alias.get_result()
-                self.assertEqual(self.alias.get_state(), GoalStatus.SUCCEEDED, result.error_string)
-                self.assertEqual(result.error_code, PlayMotionResult.SUCCEEDED)
-                error, where = self.rec.worst_tracking_error(since, self.rec.mark())
-                self.assertLess(error, TRACKING_TOLERANCE_RAD, f"{name}: {error:.3f} rad at {where}")
-                goal = dict(zip(motions[name]["joints"], motions[name]["points"][-1]["positions"]))
-                for joint, q in goal.items():
-                    self.assertAlmostEqual(self.rec.position(joint), q, delta=0.05, msg=joint)
+            since = self.rec.mark()
+            self.alias.send_goal(PlayMotionGoal(motion_name=name, skip_planning=False))
+            if not self.alias.wait_for_result(rospy.Duration(40.0)):
+                failures.append(f"{name}: no result")
+                continue
+            result = self.alias.get_result()
+            if (self.alias.get_state(), result.error_code) != (GoalStatus.SUCCEEDED,
+                                                               PlayMotionResult.SUCCEEDED):
+                failures.append(f"{name}: {result.error_code} {result.error_string}")
+            error, where = self.rec.worst_tracking_error(since, self.rec.mark())
+            if error >= TRACKING_TOLERANCE_RAD:
+                failures.append(f"{name}: joint_states {error:.3f} rad off at {where}")
+            goal = dict(zip(motions[name]["joints"], motions[name]["points"][-1]["positions"]))
+            try:  # the server saw the goal reached; this node's latest sample may be older
+                wait_for(lambda g=goal: all(abs(self.rec.position(j) - q) <= 0.05
+                                            for j, q in g.items()), 2.0, f"{name} at its goal")
+            except AssertionError as err:
+                failures.append(str(err))
+        self.assertEqual(failures, [])
 
     def test_second_goal_is_controller_busy(self) -> None:
         self.alias.send_goal(PlayMotionGoal(motion_name="look_around"))

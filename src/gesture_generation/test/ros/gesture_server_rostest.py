@@ -58,20 +58,25 @@ class GestureServerTest(unittest.TestCase):
     # --- the library ---------------------------------------------------------------------
 
     def test_every_gesture_plays_and_joint_states_follow(self) -> None:
+        # failures are gathered and reported together (rosunit's XML loses subTest messages)
         motions = rospy.get_param("/play_motion/motions")
+        failures = []
         for name in ["rest"] + sorted(n for n in motions if n != "rest"):
-            with self.subTest(motion=name):
-                since = self.rec.mark()
-                state, result = self.play(name)
-                self.assertEqual(state, GoalStatus.SUCCEEDED, f"{name}: {result.message}")
-                self.assertEqual(result.error_code, GestureResult.SUCCEEDED, result.message)
-                last = motions[name]["points"][-1]["positions"]
-                goal = dict(zip(motions[name]["joints"], last))
-                wait_for(lambda g=goal: self.at_pose(g), 2.0, f"{name}: joints at the last point")
-                error, where = self.rec.worst_tracking_error(since, self.rec.mark())
-                self.assertLess(error, TRACKING_TOLERANCE_RAD, f"{name}: {error:.3f} rad at {where}")
-                commanded = {j for c in self.rec.commands_since(since) for j in c.msg.joint_names}
-                self.assertEqual(commanded, set(motions[name]["joints"]))
+            since = self.rec.mark()
+            state, result = self.play(name)
+            if (state, result.error_code) != (GoalStatus.SUCCEEDED, GestureResult.SUCCEEDED):
+                failures.append(f"{name}: {result.error_code} {result.message}")
+                continue
+            goal = dict(zip(motions[name]["joints"], motions[name]["points"][-1]["positions"]))
+            if not self.at_pose(goal):
+                failures.append(f"{name}: joints not at the last point: {self.rec.latest()}")
+            error, where = self.rec.worst_tracking_error(since, self.rec.mark())
+            if error >= TRACKING_TOLERANCE_RAD:
+                failures.append(f"{name}: joint_states {error:.3f} rad off at {where}")
+            commanded = {j for c in self.rec.commands_since(since) for j in c.msg.joint_names}
+            if commanded != set(motions[name]["joints"]):
+                failures.append(f"{name}: commanded {sorted(commanded)}")
+        self.assertEqual(failures, [])
 
     # --- bad goals -----------------------------------------------------------------------
 
@@ -163,7 +168,7 @@ class GestureServerTest(unittest.TestCase):
         self.client.send_goal(GestureGoal(name="nod"))
         timer = rospy.Timer(rospy.Duration(0.05), lambda _: hold.publish(JointTrajectory(
             joint_names=["head_1_joint", "head_2_joint"],
-            points=[JointTrajectoryPoint(positions=here, time_from_start=rospy.Duration(0.05))])))
+            points=[JointTrajectoryPoint(positions=here, time_from_start=rospy.Duration(0.2))])))
         try:
             self.assertTrue(self.client.wait_for_result(rospy.Duration(15.0)))
         finally:

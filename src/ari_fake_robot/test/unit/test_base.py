@@ -7,9 +7,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from spring_common.robot_model import BaseLimits, RobotModel
-from spring_common.world import World
-
 from ari_fake_robot.base import (
     BaseSim,
     BaseSimConfig,
@@ -18,6 +15,8 @@ from ari_fake_robot.base import (
     integrate_unicycle,
     invert,
 )
+from spring_common.robot_model import BaseLimits, RobotModel
+from spring_common.world import World
 
 BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
 

@@ -3,7 +3,6 @@
 import math
 
 import pytest
-
 from ari_fake_robot.eyes import Eyes, EyesConfig
 
 DT = 0.02

@@ -5,9 +5,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from spring_common.robot_model import RobotModel
-
 from ari_fake_robot.joints import JointGroupSim, TrajectoryError
+from spring_common.robot_model import RobotModel
 
 BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
 DT = 0.02

@@ -4,9 +4,8 @@ import math
 
 import numpy as np
 import pytest
-from spring_common.world import World
-
 from ari_fake_robot.local_grid import LocalGridConfig, LocalGridSensor
+from spring_common.world import World
 
 FREE, OCC, UNKNOWN = 5, 95, -1
 

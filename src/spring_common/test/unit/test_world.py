@@ -1,4 +1,4 @@
-"""The world loader: the shipped worlds load and make sense; malformed files name file, line, field."""
+"""The world loader: shipped worlds load and make sense; malformed files name file, line, field."""
 
 import math
 import textwrap
@@ -6,7 +6,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from spring_common.world import (
     OccupancyGrid,
     World,
@@ -188,7 +187,8 @@ BAD_CASES = [
     ("people:\n  - id: p1\n    pose: [1, 2, 0]\n    motion: {type: fly}\n", 8,
      r"people\[0\]\.motion\.type: 'fly' is not one of static, waypoints, social_force"),
     ("people:\n  - id: p1\n    pose: [1, 2, 0]\n    motion:\n      type: social_force\n"
-     "      goal: [1, 1]\n      speed_mps: -1\n", 11, r"people\[0\]\.motion\.speed_mps: -1\.0 must be > 0"),
+     "      goal: [1, 1]\n      speed_mps: -1\n", 11,
+     r"people\[0\]\.motion\.speed_mps: -1\.0 must be > 0"),
     ("walls:\n  - {points: [[0, 0]], thickness: 0.1}\n", 6,
      r"walls\[0\]\.points: needs at least 2 entries"),
     ("walls:\n  - {points: [[0, 0], [1, 0]], thickness: .nan}\n", 6,
@@ -204,7 +204,8 @@ BAD_CASES = [
      r"groups\[0\]\.members: needs at least 2 entries"),
     ("people:\n  - {id: p1, pose: [1, 2, 0]}\n  - {id: p2, pose: [2, 2, 0]}\n"
      "  - {id: p3, pose: [3, 2, 0]}\ngroups:\n  - {id: g1, members: [p1, p2]}\n"
-     "  - {id: g2, members: [p3, p1]}\n", 11, r"groups\[1\]\.members\[1\]: 'p1' is already in group 'g1'"),
+     "  - {id: g2, members: [p3, p1]}\n", 11,
+     r"groups\[1\]\.members\[1\]: 'p1' is already in group 'g1'"),
     ("people:\n  - {id: p1, pose: [1, 2, 0]}\nevents:\n  - {t: 1, type: say, person: p1}\n", 8,
      r"events\[0\]: missing required field 'text'"),
     ("people:\n  - {id: p1, pose: [1, 2, 0]}\nevents:\n  - {t: 1, type: dance, person: p1}\n",

@@ -2,8 +2,9 @@
 
 The chain root (``base_footprint``) -> pan joint -> tilt joint -> gaze link (``sellion_link``,
 between the eyes) is read from the URDF through :class:`spring_common.robot_model.RobotModel`,
-so offsets, axes and limits are never literals. A target point ``p`` (in the root frame) is looked at when the
-gaze link's x axis points at it. Its direction seen from the gaze link gives the *gaze error*::
+so offsets, axes and limits are never literals. A target point ``p`` (in the root frame) is
+looked at when the gaze link's x axis points at it. Its direction seen from the gaze link
+gives the *gaze error*::
 
     yaw_err   = atan2(p_y, p_x)                 (positive: target to the left)
     pitch_err = atan2(-p_z, hypot(p_x, p_y))    (positive: target below)

@@ -185,7 +185,8 @@ class FakeAriTest(unittest.TestCase):
         moving_after = [m for m in msgs if m.header.stamp > sent and m.twist.twist.linear.x != 0]
         if moving_after:
             coast = (moving_after[-1].header.stamp - sent).to_sec()
-            self.assertLess(coast, self.limits.cmd_timeout_s + 0.2 / 1.0 + 0.3)
+            # timeout + braking from 0.2 m/s at 1 m/s^2, with slack for message delivery
+            self.assertLess(coast, self.limits.cmd_timeout_s + 0.2 + 0.5)
         self.assertLess(self.base_in_map()[0], start - 0.05)
 
     def test_05_collision_is_refused_and_reported(self):

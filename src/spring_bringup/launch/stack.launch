@@ -11,5 +11,6 @@
 
   <!-- behaviour generation and management -->
   <include file="$(find gaze_control)/launch/gaze.launch"/>
+  <include file="$(find gesture_generation)/launch/gesture.launch"/>
   <include file="$(find interaction_manager)/launch/interaction_manager.launch"/>
 </launch>

@@ -9,7 +9,9 @@ from interaction_manager.monitor.ros_monitor import MonitorNode
 
 def main() -> None:
     rospy.init_node("monitor")
-    config = MonitorConfig.from_params(rospy.get_param("~", {}))
+    params = rospy.get_param("~", {})
+    params.pop("url", None)  # our own output, left by a previous run: not a setting
+    config = MonitorConfig.from_params(params)
     node = MonitorNode(config)
     rospy.on_shutdown(node.close)
     rospy.set_param("~url", node.url)  # the bound address (port 0 picks one): for tests and tools

@@ -4,7 +4,8 @@
 
 const SVGNS = "http://www.w3.org/2000/svg";
 const TOKEN_KEY = "spring-monitor-token";
-const view = { serverId: null, sections: {}, source: null, map: null, availableKey: null };
+const view = { serverId: null, sections: {}, source: null, map: null, availableKey: null,
+               runningKey: null };
 
 // ---- small DOM helpers (text only) --------------------------------------------------------
 function el(tag, attrs = {}, text = null, ns = null) {
@@ -46,8 +47,9 @@ function connect() {
   view.source = source;
   source.addEventListener("snapshot", (ev) => {
     const snap = JSON.parse(ev.data);
-    if (snap.server_id !== view.serverId) view.availableKey = null; // a restarted stack
+    view.availableKey = view.runningKey = null; // redraw everything from the snapshot
     view.serverId = snap.server_id;
+    document.body.dataset.serverId = snap.server_id;
     view.sections = snap.sections;
     setConnected(true);
     renderAll(Object.keys(snap.sections));
@@ -208,8 +210,29 @@ function renderPlanner(planner) {
   $("planner-state").textContent = planner.connected
     ? `${planner.running.length} running, ${planner.available.length} available`
     : "interaction manager not connected";
+  const runKey = JSON.stringify(planner.running);
+  if (runKey !== view.runningKey) {
+    view.runningKey = runKey;
+    renderRunning(planner.running);
+  }
+  // the available list is rebuilt only when it changed: it keeps what the user is typing
+  const availKey = JSON.stringify(planner.available);
+  if (availKey !== view.availableKey) {
+    view.availableKey = availKey;
+    renderAvailable(planner.available);
+  }
+  const log = clear($("explanations"));
+  for (const e of planner.explanations) {
+    const li = el("li");
+    li.append(el("span", { class: "time" }, clock(e.time)), el("span", { class: "speaker" }, e.plan || ""),
+              document.createTextNode(e.text));
+    log.append(li);
+  }
+}
+
+function renderRunning(plans) {
   const running = clear($("running"));
-  for (const p of planner.running) {
+  for (const p of plans) {
     const li = el("li", { class: "plan running", "data-plan": p.name });
     const head = el("div");
     head.append(el("span", { class: "name" }, p.name), el("span", { class: "muted" },
@@ -230,19 +253,6 @@ function renderPlanner(planner) {
     for (const t of p.tasks || []) li.append(el("div", { class: "muted" }, `${t.kind}: ${t.explanation}`));
     running.append(li);
   }
-  // the available list is rebuilt only when it changed: it keeps what the user is typing
-  const availKey = JSON.stringify(planner.available);
-  if (availKey !== view.availableKey) {
-    view.availableKey = availKey;
-    renderAvailable(planner.available);
-  }
-  const log = clear($("explanations"));
-  for (const e of planner.explanations) {
-    const li = el("li");
-    li.append(el("span", { class: "time" }, clock(e.time)), el("span", { class: "speaker" }, e.plan || ""),
-              document.createTextNode(e.text));
-    log.append(li);
-  }
 }
 
 function renderAvailable(available) {
@@ -250,7 +260,12 @@ function renderAvailable(available) {
   for (const p of available) {
     const li = el("li", { class: "plan", "data-plan": p.name });
     const form = el("form", { autocomplete: "off" });
-    const input = el("input", { class: "plan-args", name: "args", value: argsTemplate(p.arguments),
+    const args = p.arguments || {};
+    const required = Object.keys(args).filter((k) => args[k] === null);
+    const optional = Object.entries(args).filter(([, v]) => v !== null);
+    const input = el("input", { class: "plan-args", name: "args",
+                                value: required.map((k) => `${k}=`).join(" "),
+                                placeholder: "key=value … (quote values with spaces)",
                                 "aria-label": `arguments of ${p.name}` });
     const start = el("button", { type: "submit", class: "start", "data-plan": p.name }, "Start");
     form.addEventListener("submit", (ev) => {
@@ -260,8 +275,11 @@ function renderAvailable(available) {
     form.append(input, " ", start);
     li.append(el("div", { class: "name" }, p.name), el("div", { class: "muted" }, p.description || ""));
     if (p.missing_capabilities && p.missing_capabilities.length)
-      li.append(el("div", { class: "refused" }, `missing: ${p.missing_capabilities.join(", ")}`));
+      li.append(el("div", { class: "missing" }, p.missing_capabilities.join("; ")));
     li.append(form);
+    if (optional.length)
+      li.append(el("div", { class: "hint" }, "optional: " +
+                   optional.map(([k, v]) => `${k}=${v}`).join(", ")));
     avail.append(li);
   }
 }

@@ -149,6 +149,10 @@ def make_overrides() -> tuple[MonitorState, Overrides, list]:
 def test_parse_args_forms() -> None:
     assert parse_args("target=p1 timeout_s=30") == {"target": "p1", "timeout_s": "30"}
     assert parse_args({"target": "p1", "n": 2, "ok": True}) == {"target": "p1", "n": "2", "ok": "true"}
+    assert parse_args("greeting='Hello, I am ARI' target=p1") == {"greeting": "Hello, I am ARI",
+                                                                   "target": "p1"}
+    with pytest.raises(OverrideError, match="No closing quotation"):
+        parse_args("greeting='Hello")
     with pytest.raises(OverrideError, match="'target' is not of the form key=value"):
         parse_args("target")
     with pytest.raises(OverrideError, match="argument name '1x'"):

@@ -17,6 +17,7 @@ or bad (except a missing or wrong token, answered before this), is logged newest
 from __future__ import annotations
 
 import re
+import shlex
 import threading
 import time
 from collections.abc import Callable, Mapping
@@ -40,16 +41,21 @@ class OverrideError(Exception):
 
 
 def parse_args(raw: Any) -> dict[str, str]:
-    """Plan arguments from a JSON object or a "key=value key=value" string, values as strings.
+    """Plan arguments from a JSON object or a "key=value key=value" string (shell quoting for
+    values with spaces), values as strings.
 
-    >>> parse_args("target=p1 timeout_s=30")
-    {'target': 'p1', 'timeout_s': '30'}
+    >>> parse_args("target=p1 timeout_s=30 greeting='Hello there'")
+    {'target': 'p1', 'timeout_s': '30', 'greeting': 'Hello there'}
     """
     if raw is None or raw == "":
         return {}
     if isinstance(raw, str):
         pairs = {}
-        for word in raw.split():
+        try:
+            words = shlex.split(raw)
+        except ValueError as err:
+            raise OverrideError(f"arguments {raw!r}: {err}") from err
+        for word in words:
             key, sep, value = word.partition("=")
             if not sep:
                 raise OverrideError(f"argument {word!r} is not of the form key=value")

@@ -13,4 +13,5 @@
   <include file="$(find gaze_control)/launch/gaze.launch"/>
   <include file="$(find gesture_generation)/launch/gesture.launch"/>
   <include file="$(find interaction_manager)/launch/interaction_manager.launch"/>
+  <include file="$(find interaction_manager)/launch/monitor.launch"/>
 </launch>

@@ -2,7 +2,6 @@
 """The interaction manager: Petri-net plans driving the behaviour servers (see README.md)."""
 
 import rospy
-
 from interaction_manager.ros_behaviours import BehaviourConfig
 from interaction_manager.ros_manager import ManagerConfig, ManagerNode
 

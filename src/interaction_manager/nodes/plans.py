@@ -5,7 +5,7 @@
     rosrun interaction_manager plans.py start approach_and_greet target=p7 timeout_s=30
     rosrun interaction_manager plans.py stop approach_and_greet
     rosrun interaction_manager plans.py status [NAME]
-    rosrun interaction_manager plans.py send guide follow_distance_m=4.0 [--event NAME key=value ...]
+    rosrun interaction_manager plans.py send guide follow_distance_m=4.0 [--event NAME k=v ...]
 
 Exits 0 on success, 1 when the manager refuses (the reason is printed), 2 on a usage error or
 when the manager is not running.
@@ -15,6 +15,7 @@ import argparse
 import sys
 
 import rospy
+
 from spring_nvb_msgs.srv import GetPlanStatus, ListPlans, SendToPlan, StartPlan, StopPlan
 
 NS = "/interaction_manager"
@@ -26,13 +27,15 @@ def call(name, srv_type, *args):
         rospy.wait_for_service(service, timeout=5.0)
         return rospy.ServiceProxy(service, srv_type)(*args)
     except (rospy.ROSException, rospy.ServiceException) as err:
-        print(f"error: the interaction manager does not answer on {service}: {err}", file=sys.stderr)
+        print(
+            f"error: the interaction manager does not answer on {service}: {err}", file=sys.stderr
+        )
         sys.exit(2)
 
 
 def print_status(plans) -> None:
     for p in plans:
-        marking = ", ".join(f"{pl}={n}" for pl, n in zip(p.marked_places, p.tokens))
+        marking = ", ".join(f"{pl}={n}" for pl, n in zip(p.marked_places, p.tokens, strict=False))
         print(f"{p.name:20s} {p.state:10s} {p.explanation}")
         if p.message:
             print(f"{'':20s} message: {p.message}")
@@ -45,7 +48,9 @@ def print_status(plans) -> None:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = parser.add_subparsers(dest="cmd", required=True)
     sub.add_parser("list", help="the plans and their arguments")
     start = sub.add_parser("start", help="start a plan with key=value arguments")
@@ -55,7 +60,9 @@ def main() -> int:
     stop.add_argument("name")
     status = sub.add_parser("status", help="status of every plan, or of one")
     status.add_argument("name", nargs="?", default="")
-    send = sub.add_parser("send", help="send knowledge (key=value) and/or an event to a running plan")
+    send = sub.add_parser(
+        "send", help="send knowledge (key=value) and/or an event to a running plan"
+    )
     send.add_argument("name")
     send.add_argument("facts", nargs="*", metavar="key=value")
     send.add_argument("--event", default="", help="event name")
@@ -64,7 +71,9 @@ def main() -> int:
     rospy.init_node("plans_cli", anonymous=True, disable_signals=True)
     if a.cmd == "list":
         r = call("list_plans", ListPlans)
-        for name, desc, args, missing in zip(r.names, r.descriptions, r.arguments, r.missing_capabilities):
+        for name, desc, args, missing in zip(
+            r.names, r.descriptions, r.arguments, r.missing_capabilities, strict=False
+        ):
             print(f"{name}: {desc}\n    arguments: {args or '-'}")
             if missing:
                 print(f"    missing: {missing}")

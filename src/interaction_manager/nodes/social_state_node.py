@@ -2,7 +2,6 @@
 """The social state analyzer node: ROS4HRI people -> SocialState and engagement (see README.md)."""
 
 import rospy
-
 from interaction_manager.ros_social import SocialNodeConfig, SocialStateNode
 from interaction_manager.social import SocialParams
 

@@ -1,1 +1,1 @@
-"""Behaviour manager: Petri-net plan executor, social and dialogue state, and the monitoring web page."""
+"""Behaviour manager: Petri-net plan executor, social and dialogue state, monitoring web page."""

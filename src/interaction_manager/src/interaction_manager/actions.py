@@ -37,7 +37,9 @@ class ActionKind:
 
 
 def _kind(name: str, required: str, optional: str, capability: str, doc: str) -> ActionKind:
-    return ActionKind(name, frozenset(required.split()), frozenset(optional.split()), capability, doc)
+    return ActionKind(
+        name, frozenset(required.split()), frozenset(optional.split()), capability, doc
+    )
 
 
 ACTION_KINDS: dict[str, ActionKind] = {

@@ -30,7 +30,15 @@ NAV_MODES = {"go_to": 0, "join": 1, "follow": 2, "guide": 3}
 LOOK_TARGETS = {"point": 0, "person": 1, "group": 2}
 GESTURE_TARGETS = {"none": 0, "person": 1, "point": 2}
 # Navigate / LookAt result status -> outcome
-_STATUS = {0: "succeeded", 1: "timed_out", 2: "preempted", 3: "invalid", 4: "failed", 5: "target_lost", 6: "failed"}
+_STATUS = {
+    0: "succeeded",
+    1: "timed_out",
+    2: "preempted",
+    3: "invalid",
+    4: "failed",
+    5: "target_lost",
+    6: "failed",
+}
 # play_motion-style gesture error codes -> outcome
 _GESTURE = {1: "succeeded", -1: "invalid", -3: "failed", -5: "failed", -6: "failed", -42: "failed"}
 
@@ -56,12 +64,16 @@ def _vector(name: str, value: Any, n: int) -> list[float]:
 def _target_id(kind: str, target_type: str, value: Any) -> str:
     if target_type in ("person", "group"):
         if not isinstance(value, str) or not value:
-            raise BehaviourError(f"{kind}: target_type {target_type} needs a target_id, got {value!r}")
+            raise BehaviourError(
+                f"{kind}: target_type {target_type} needs a target_id, got {value!r}"
+            )
         return value
     return ""
 
 
-def goal_fields(kind: str, params: Mapping[str, Any], places: Mapping[str, Any] | None = None) -> dict[str, Any]:
+def goal_fields(
+    kind: str, params: Mapping[str, Any], places: Mapping[str, Any] | None = None
+) -> dict[str, Any]:
     """Goal field values for ``kind`` (navigate, look_at, gesture) from rendered plan parameters.
 
     Example:
@@ -79,7 +91,9 @@ def goal_fields(kind: str, params: Mapping[str, Any], places: Mapping[str, Any] 
         if "place" in params:
             name = params["place"]
             if name not in (places or {}):
-                raise BehaviourError(f"no place {name!r} in the world; places: {', '.join(sorted(places or {}))}")
+                raise BehaviourError(
+                    f"no place {name!r} in the world; places: {', '.join(sorted(places or {}))}"
+                )
             pose = places[name]  # type: ignore[index]
         default_type = "person" if params.get("target_id") else "pose"
         target_type = params.get("target_type", default_type)
@@ -133,11 +147,18 @@ def goal_fields(kind: str, params: Mapping[str, Any], places: Mapping[str, Any] 
 def outcome_of(kind: str, code: int, message: str) -> ActionOutcome:
     """The plan outcome of a result: Navigate/LookAt ``status`` or Gesture ``error_code``."""
     table = _GESTURE if kind == "gesture" else _STATUS
-    return ActionOutcome(table.get(int(code), "failed"), message or f"{kind} ended with code {code}")
+    return ActionOutcome(
+        table.get(int(code), "failed"), message or f"{kind} ended with code {code}"
+    )
 
 
-def synthesize(text: str, wav_path: Path, voice: str = "en", words_per_minute: int = 160,
-               timeout_s: float = 10.0) -> float:
+def synthesize(
+    text: str,
+    wav_path: Path,
+    voice: str = "en",
+    words_per_minute: int = 160,
+    timeout_s: float = 10.0,
+) -> float:
     """Speak ``text`` into a WAV file with espeak-ng; returns its duration (s).
 
     Raises BehaviourError when espeak-ng is missing or fails (the say action then fails with it).

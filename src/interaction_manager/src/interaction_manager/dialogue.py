@@ -57,14 +57,22 @@ class IntentRule:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any], where: str = "intents") -> IntentRule:
-        if not isinstance(d, Mapping) or not isinstance(d.get("intent"), str) or not d.get("patterns"):
-            raise ValueError(f"{where}: expected {{intent: NAME, patterns: [REGEX, ...]}}, got {d!r}")
+        if (
+            not isinstance(d, Mapping)
+            or not isinstance(d.get("intent"), str)
+            or not d.get("patterns")
+        ):
+            raise ValueError(
+                f"{where}: expected {{intent: NAME, patterns: [REGEX, ...]}}, got {d!r}"
+            )
         compiled = []
         for i, p in enumerate(d["patterns"]):
             try:
                 compiled.append(re.compile(p, re.IGNORECASE))
             except (re.error, TypeError) as err:
-                raise ValueError(f"{where}.patterns[{i}]: {p!r} is not a regular expression: {err}") from None
+                raise ValueError(
+                    f"{where}.patterns[{i}]: {p!r} is not a regular expression: {err}"
+                ) from None
         return cls(d["intent"], tuple(compiled))
 
 
@@ -80,7 +88,10 @@ DEFAULT_INTENTS: tuple[IntentRule, ...] = tuple(
             ],
         },
         {"intent": "call_robot", "patterns": [r"\bcome (over )?(here|to us)\b", r"\bjoin us\b"]},
-        {"intent": "greeting", "patterns": [r"^\s*(hello|hi|hey|good (morning|afternoon|evening))\b"]},
+        {
+            "intent": "greeting",
+            "patterns": [r"^\s*(hello|hi|hey|good (morning|afternoon|evening))\b"],
+        },
         {"intent": "goodbye", "patterns": [r"\b(bye|goodbye|see you)\b"]},
         {"intent": "thanks", "patterns": [r"\b(thanks|thank you)\b"]},
     )
@@ -90,7 +101,9 @@ DEFAULT_INTENTS: tuple[IntentRule, ...] = tuple(
 class ScriptedConversation:
     """Recognises intents by pattern and keeps the conversations (see the module docstring)."""
 
-    def __init__(self, rules: Sequence[IntentRule] = DEFAULT_INTENTS, idle_timeout_s: float = 30.0) -> None:
+    def __init__(
+        self, rules: Sequence[IntentRule] = DEFAULT_INTENTS, idle_timeout_s: float = 30.0
+    ) -> None:
         if not idle_timeout_s > 0:
             raise ValueError(f"dialogue.idle_timeout_s: {idle_timeout_s!r} must be > 0")
         self.rules = tuple(rules)
@@ -152,7 +165,7 @@ class DialogueTracker:
         events: list[Event] = []
         last: Utterance | None = None
         for conv in conversations:
-            new = conv.utterances[self._seen.get(conv.id, 0):]
+            new = conv.utterances[self._seen.get(conv.id, 0) :]
             self._seen[conv.id] = len(conv.utterances)
             for u in new:
                 if u.speaker == ROBOT:
@@ -166,7 +179,8 @@ class DialogueTracker:
             **self.facts,
             "active": any(c.active for c in conversations),
             "conversations": {
-                c.id: {"active": c.active, "participants": list(c.participants)} for c in conversations
+                c.id: {"active": c.active, "participants": list(c.participants)}
+                for c in conversations
             },
         }
         if last is not None:

@@ -139,7 +139,8 @@ class PlanRun:
         unknown = set(facts) - allowed
         if unknown:
             raise PlanError(
-                f"plan {self.net.name}: unknown knowledge {sorted(unknown)}; known: {sorted(allowed)}"
+                f"plan {self.net.name}: unknown knowledge {sorted(unknown)}; "
+                f"known: {sorted(allowed)}"
             )
         self.kb.update(facts)
 
@@ -164,7 +165,9 @@ class PlanRun:
                 if not self._progress(now) or self.state != RUNNING:
                     break
             else:
-                self._finish(now, FAILED, f"livelock: more than {MAX_FIRINGS_PER_STEP} firings in one step")
+                self._finish(
+                    now, FAILED, f"livelock: more than {MAX_FIRINGS_PER_STEP} firings in one step"
+                )
                 return
         except ExpressionError as err:
             self._finish(now, FAILED, str(err))
@@ -223,7 +226,8 @@ class PlanRun:
     def _could_fire(self) -> bool:
         """Whether some transition's input places hold enough tokens (guards and events aside)."""
         return any(
-            all(self.marking.get(p, 0) >= w for p, w in t.inputs.items()) for t in self.net.transitions
+            all(self.marking.get(p, 0) >= w for p, w in t.inputs.items())
+            for t in self.net.transitions
         )
 
     def _render(self, t: Transition, what: str, template: Any) -> Any:
@@ -270,9 +274,8 @@ class PlanRun:
         t = self.net.transition(ra.request.transition)
         assert t.action is not None  # only transitions with actions start requests
         if outcome.outcome != "succeeded":
-            self._last_error = (
-                f"{ra.request.kind} of transition {t.name!r} {outcome.outcome}"
-                + (f": {outcome.message}" if outcome.message else "")
+            self._last_error = f"{ra.request.kind} of transition {t.name!r} {outcome.outcome}" + (
+                f": {outcome.message}" if outcome.message else ""
             )
         self.history.append(
             Firing(now, t.name, f"{ra.request.kind} {outcome.outcome} {outcome.message}".strip())
@@ -283,10 +286,14 @@ class PlanRun:
     def _check_terminal(self, now: float) -> None:
         reached = {state for p, state in self.net.terminal.items() if self.marking.get(p, 0) > 0}
         if FAILED in reached:
-            place = next(p for p, s in self.net.terminal.items() if s == FAILED and self.marking.get(p))
+            place = next(
+                p for p, s in self.net.terminal.items() if s == FAILED and self.marking.get(p)
+            )
             self._finish(now, FAILED, self._last_error or f"reached {place}: {self.explanation}")
         elif SUCCEEDED in reached:
-            place = next(p for p, s in self.net.terminal.items() if s == SUCCEEDED and self.marking.get(p))
+            place = next(
+                p for p, s in self.net.terminal.items() if s == SUCCEEDED and self.marking.get(p)
+            )
             self._finish(now, SUCCEEDED, f"reached {place}")
 
     def _finish(self, now: float, state: str, message: str) -> None:

@@ -63,7 +63,7 @@ class Expression:
 
     @classmethod
     def parse(cls, source: str, known_names: Iterable[str], functions: Iterable[str]) -> Expression:
-        """Parse ``source``; raise ExpressionError on syntax outside the whitelist or unknown names."""
+        """Parse ``source``; ExpressionError on syntax outside the whitelist or unknown names."""
         if not isinstance(source, str) or not source.strip():
             raise ExpressionError(f"expected a non-empty expression string, got {source!r}")
         try:
@@ -79,7 +79,8 @@ class Expression:
                 if not isinstance(node.func, ast.Name) or node.func.id not in funcs:
                     name = getattr(node.func, "id", ast.unparse(node.func))
                     raise ExpressionError(
-                        f"unknown function {name!r} in {source!r}; known: {', '.join(sorted(funcs))}"
+                        f"unknown function {name!r} in {source!r}; "
+                        f"known: {', '.join(sorted(funcs))}"
                     )
                 if node.keywords:
                     raise ExpressionError(f"keyword arguments are not allowed in {source!r}")

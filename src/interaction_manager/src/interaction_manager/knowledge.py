@@ -1,4 +1,4 @@
-"""A plan's knowledge base: its arguments, its own facts, and views of the social and dialogue state.
+"""A plan's knowledge base: its arguments, its own facts, views of the social and dialogue state.
 
 Each running plan has one. The manager writes the *reserved* keys (the social state, the dialogue
 state, the status of every plan, the world's places, the time); the plan's transitions write

@@ -29,7 +29,7 @@ class BehaviourPort(Protocol):
     def cancel(self, request_id: str) -> None: ...
 
     def missing(self, capability: str) -> str:
-        """"" when the capability is available, else why not (for the plan's status)."""
+        """ "" when the capability is available, else why not (for the plan's status)."""
         ...
 
 
@@ -112,7 +112,9 @@ class PlanManager:
         self._states = _PlanStates(self.runs)  # live: a plan started in this step is seen at once
 
     # -- control ------------------------------------------------------------------------------
-    def start(self, name: str, args: Mapping[str, Any] | None = None, now: float | None = None) -> PlanRun:
+    def start(
+        self, name: str, args: Mapping[str, Any] | None = None, now: float | None = None
+    ) -> PlanRun:
         """Start plan ``name``; PlanError if unknown, already running or given bad arguments."""
         now = self._now if now is None else now
         if name not in self.library:
@@ -138,7 +140,9 @@ class PlanManager:
         caps = sorted(self.library[name].capabilities)
         return [m for m in (self._behaviours.missing(c) for c in caps) if m]
 
-    def send(self, name: str, facts: Mapping[str, Any] | None = None, event: Event | None = None) -> None:
+    def send(
+        self, name: str, facts: Mapping[str, Any] | None = None, event: Event | None = None
+    ) -> None:
         """Send knowledge and/or an event to one running plan."""
         run = self.runs.get(name)
         if run is None or run.state != RUNNING:
@@ -213,8 +217,11 @@ class PlanManager:
             try:
                 duration = float(p["duration_s"])
             except (TypeError, ValueError):
-                self.deliver(request.plan, request.request_id,
-                             ActionOutcome("invalid", f"duration_s {p['duration_s']!r} is not a number"))
+                self.deliver(
+                    request.plan,
+                    request.request_id,
+                    ActionOutcome("invalid", f"duration_s {p['duration_s']!r} is not a number"),
+                )
                 return
             self._waits[request.request_id] = (request.plan, self._now + duration)
         elif kind == "start_plan":
@@ -225,7 +232,9 @@ class PlanManager:
         elif kind in ACTION_KINDS:
             missing = self._behaviours.missing(ACTION_KINDS[kind].capability)
             if missing:
-                self.deliver(request.plan, request.request_id, ActionOutcome("unavailable", missing))
+                self.deliver(
+                    request.plan, request.request_id, ActionOutcome("unavailable", missing)
+                )
                 return
             self._behaviours.start(
                 request, lambda outcome, r=request: self.deliver(r.plan, r.request_id, outcome)
@@ -244,7 +253,9 @@ class PlanManager:
         if p.get("wait", False):
             self._children[child] = (request.plan, request.request_id)
         else:
-            self.deliver(request.plan, request.request_id, ActionOutcome("succeeded", f"started {child}"))
+            self.deliver(
+                request.plan, request.request_id, ActionOutcome("succeeded", f"started {child}")
+            )
 
     def _cancel_action(self, request_id: str) -> None:
         self._waits.pop(request_id, None)
@@ -260,7 +271,9 @@ class PlanManager:
         parent = self._children.pop(run.net.name, None)
         if parent:
             outcome = {SUCCEEDED: "succeeded", FAILED: "failed", STOPPED: "preempted"}[run.state]
-            self.deliver(parent[0], parent[1], ActionOutcome(outcome, f"{run.net.name}: {run.message}"))
+            self.deliver(
+                parent[0], parent[1], ActionOutcome(outcome, f"{run.net.name}: {run.message}")
+            )
 
 
 def _view(run: PlanRun, missing: list[str]) -> PlanView:

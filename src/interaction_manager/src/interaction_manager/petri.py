@@ -129,7 +129,9 @@ def load_library(folder: str | Path) -> dict[str, Net]:
     for path in sorted(Path(folder).glob("*.yaml")):
         net = load_net(path)
         if net.name in nets:
-            raise PlanError(f"{path.name}: plan name {net.name!r} already used by {nets[net.name].source}")
+            raise PlanError(
+                f"{path.name}: plan name {net.name!r} already used by {nets[net.name].source}"
+            )
         nets[net.name] = net
     return nets
 
@@ -170,7 +172,9 @@ def net_from_dict(data: Any, source: str = "<string>") -> Net:
         if isinstance(arcs, list):
             arcs = {a: arcs.count(a) for a in arcs}
         if not isinstance(arcs, Mapping):
-            raise fail(where, f"expected a list of places or a mapping place -> weight, got {arcs!r}")
+            raise fail(
+                where, f"expected a list of places or a mapping place -> weight, got {arcs!r}"
+            )
         out: dict[str, int] = {}
         for p, w in arcs.items():
             place(where, p)
@@ -205,7 +209,9 @@ def net_from_dict(data: Any, source: str = "<string>") -> Net:
             raise fail(where, f"expected a mapping name -> value, got {d!r}")
         for k in d:
             if not str(k).isidentifier() or k in RESERVED_KEYS:
-                raise fail(where, f"{k!r} is not an identifier or is reserved ({sorted(RESERVED_KEYS)})")
+                raise fail(
+                    where, f"{k!r} is not an identifier or is reserved ({sorted(RESERVED_KEYS)})"
+                )
     overlap = set(arguments) & set(knowledge)
     if overlap:
         raise fail("knowledge", f"{sorted(overlap)} are already arguments")
@@ -240,20 +246,26 @@ def net_from_dict(data: Any, source: str = "<string>") -> Net:
         seen.add(tname)
         unknown = set(t) - _TRANSITION_FIELDS
         if unknown:
-            raise fail(at, f"unknown field(s) {sorted(unknown)}; allowed: {sorted(_TRANSITION_FIELDS)}")
+            raise fail(
+                at, f"unknown field(s) {sorted(unknown)}; allowed: {sorted(_TRANSITION_FIELDS)}"
+            )
         event = t.get("event") or ""
         if not isinstance(event, str):
             raise fail(f"{at}.event", f"expected an event name, got {event!r}")
         inputs = weights(f"{at}.inputs", t.get("inputs"))
         if not inputs and not event:
-            raise fail(f"{at}.inputs", "a transition without an event needs at least one input place")
+            raise fail(
+                f"{at}.inputs", "a transition without an event needs at least one input place"
+            )
         after_s = t.get("after_s", 0.0)
         after_expr = None
         if isinstance(after_s, str):  # an expression on the knowledge base: "${period_s}"
             after_expr = expr(f"{at}.after_s", after_s.strip().removeprefix("${").removesuffix("}"))
             after_s = 0.0
-        elif isinstance(after_s, bool) or not isinstance(after_s, (int, float)) or not (
-            math.isfinite(after_s) and after_s >= 0
+        elif (
+            isinstance(after_s, bool)
+            or not isinstance(after_s, (int, float))
+            or not (math.isfinite(after_s) and after_s >= 0)
         ):
             raise fail(f"{at}.after_s", f"{after_s!r} is not a finite number of seconds >= 0")
         priority = t.get("priority", 0)
@@ -286,7 +298,9 @@ def net_from_dict(data: Any, source: str = "<string>") -> Net:
                 priority=priority,
                 action=action,
                 set=sets,
-                emit={str(k): template(f"{at}.emit.{k}", v) for k, v in (t.get("emit") or {}).items()},
+                emit={
+                    str(k): template(f"{at}.emit.{k}", v) for k, v in (t.get("emit") or {}).items()
+                },
                 cancel=tuple(str(c) for c in cancel),
                 explain=template(f"{at}.explain", t["explain"]) if "explain" in t else None,
             )
@@ -325,23 +339,31 @@ def _action(t: Mapping[str, Any], at: str, place, template, fail) -> ActionSpec:
     unknown = set(params) - spec.required - spec.optional
     if unknown:
         allowed = sorted(spec.required | spec.optional)
-        raise fail(f"{at}.action", f"unknown parameter(s) {sorted(unknown)} of {kind}; allowed: {allowed}")
+        raise fail(
+            f"{at}.action", f"unknown parameter(s) {sorted(unknown)} of {kind}; allowed: {allowed}"
+        )
     missing = spec.required - set(params)
     if missing:
         raise fail(f"{at}.action", f"{kind} needs parameter(s) {sorted(missing)}")
     routes_raw = t.get("outcomes")
     if not isinstance(routes_raw, Mapping):
-        raise fail(f"{at}.outcomes", "an action needs outcomes: {succeeded: PLACE, failed: PLACE, ...}")
+        raise fail(
+            f"{at}.outcomes", "an action needs outcomes: {succeeded: PLACE, failed: PLACE, ...}"
+        )
     for key in ("succeeded", "failed"):
         if key not in routes_raw:
             raise fail(f"{at}.outcomes", f"missing route for {key!r} (use [] to drop the token)")
     routes: dict[str, tuple[str, ...]] = {}
     for outcome, dest in routes_raw.items():
         if outcome not in OUTCOMES:
-            raise fail(f"{at}.outcomes", f"unknown outcome {outcome!r}; outcomes: {', '.join(OUTCOMES)}")
+            raise fail(
+                f"{at}.outcomes", f"unknown outcome {outcome!r}; outcomes: {', '.join(OUTCOMES)}"
+            )
         dest_list = [] if dest is None else [dest] if isinstance(dest, str) else dest
         if not isinstance(dest_list, list):
-            raise fail(f"{at}.outcomes.{outcome}", f"expected a place or a list of places, got {dest!r}")
+            raise fail(
+                f"{at}.outcomes.{outcome}", f"expected a place or a list of places, got {dest!r}"
+            )
         routes[outcome] = tuple(place(f"{at}.outcomes.{outcome}", p) for p in dest_list)
     for outcome in OUTCOMES:
         routes.setdefault(outcome, routes["failed"])

@@ -26,6 +26,9 @@ import actionlib
 import rospy
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Pose2D, Twist
+
+from interaction_manager.actions import ActionOutcome, ActionRequest
+from interaction_manager.behaviours import BehaviourError, goal_fields, outcome_of, synthesize
 from spring_nvb_msgs.msg import (
     GestureAction,
     GestureGoal,
@@ -35,9 +38,6 @@ from spring_nvb_msgs.msg import (
     NavigateGoal,
     RobotSpeech,
 )
-
-from interaction_manager.actions import ActionOutcome, ActionRequest
-from interaction_manager.behaviours import BehaviourError, goal_fields, outcome_of, synthesize
 
 
 @dataclass(frozen=True)
@@ -56,7 +56,9 @@ class BehaviourConfig:
 
     def __post_init__(self) -> None:
         if not 80 <= self.words_per_minute <= 450:
-            raise ValueError(f"behaviours.words_per_minute: {self.words_per_minute!r} not in 80..450")
+            raise ValueError(
+                f"behaviours.words_per_minute: {self.words_per_minute!r} not in 80..450"
+            )
         if not self.server_check_s > 0:
             raise ValueError(f"behaviours.server_check_s: {self.server_check_s!r} must be > 0")
 
@@ -100,7 +102,9 @@ class BehaviourController:
         self._goals: dict[str, tuple[str, Any, Callable[[ActionOutcome], None]]] = {}
         self._speech: dict[str, rospy.Timer] = {}
         self._speech_pub = rospy.Publisher(config.speech_topic, RobotSpeech, queue_size=10)
-        self._stop_pub = rospy.Publisher(config.stop_topic, Twist, queue_size=1) if config.stop_topic else None
+        self._stop_pub = (
+            rospy.Publisher(config.stop_topic, Twist, queue_size=1) if config.stop_topic else None
+        )
         self._count = 0
         self._available: dict[str, bool] = {}
         self._polled_at = -1e9
@@ -185,7 +189,9 @@ class BehaviourController:
         if status == GoalStatus.REJECTED:
             return ActionOutcome("invalid", f"goal rejected: {text}" if text else "goal rejected")
         if result is None:
-            return ActionOutcome("failed", f"{kind} ended (goal status {status}) without a result: {text}")
+            return ActionOutcome(
+                "failed", f"{kind} ended (goal status {status}) without a result: {text}"
+            )
         code = result.error_code if kind == "gesture" else result.status
         return outcome_of(kind, code, result.message or text)
 
@@ -199,7 +205,9 @@ class BehaviourController:
         try:
             duration = synthesize(text, path, self.config.voice, self.config.words_per_minute)
         except BehaviourError as err:
-            self._speech_pub.publish(RobotSpeech(text=text, addressee=to, wav_path="", duration=0.0))
+            self._speech_pub.publish(
+                RobotSpeech(text=text, addressee=to, wav_path="", duration=0.0)
+            )
             done(ActionOutcome("failed", str(err)))
             return
         msg = RobotSpeech(text=text, addressee=to, wav_path=str(path), duration=duration)

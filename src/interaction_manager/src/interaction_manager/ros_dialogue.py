@@ -10,14 +10,13 @@ file) on each utterance and every ``period_s``.
 from __future__ import annotations
 
 import threading
-from typing import Any
 
 import rospy
 import tf2_ros
 from spring_common.ros_people import PeopleListener
-from spring_nvb_msgs.msg import Conversation, DialogueState, RobotSpeech, Utterance
 
 from interaction_manager.dialogue import ROBOT, ScriptedConversation
+from spring_nvb_msgs.msg import Conversation, DialogueState, RobotSpeech, Utterance
 
 
 class DialogueStandinNode:
@@ -31,7 +30,9 @@ class DialogueStandinNode:
         self.people = PeopleListener(self._tf)
         self.pub = rospy.Publisher("~dialogue_state", DialogueState, queue_size=10, latch=True)
         self.people.on_speech(self._on_person_speech)
-        self._robot_sub = rospy.Subscriber(speech_topic, RobotSpeech, self._on_robot_speech, queue_size=10)
+        self._robot_sub = rospy.Subscriber(
+            speech_topic, RobotSpeech, self._on_robot_speech, queue_size=10
+        )
         self._timer = rospy.Timer(rospy.Duration(period_s), lambda _e: self.publish())
 
     def _on_person_speech(self, person_id: str, text: str) -> None:
@@ -52,11 +53,23 @@ class DialogueStandinNode:
             msg = DialogueState()
             msg.header.stamp = rospy.Time.now()
             for c in self.bot.conversations.values():
-                msg.conversations.append(Conversation(
-                    id=c.id, active=c.active, participants=list(c.participants),
-                    utterances=[Utterance(stamp=rospy.Time.from_sec(u.t), speaker=u.speaker, text=u.text,
-                                          intent=u.intent, entity_names=list(u.entities),
-                                          entity_values=list(u.entities.values()), confidence=u.confidence)
-                                for u in c.utterances],
-                ))  # fmt: skip
+                msg.conversations.append(
+                    Conversation(
+                        id=c.id,
+                        active=c.active,
+                        participants=list(c.participants),
+                        utterances=[
+                            Utterance(
+                                stamp=rospy.Time.from_sec(u.t),
+                                speaker=u.speaker,
+                                text=u.text,
+                                intent=u.intent,
+                                entity_names=list(u.entities),
+                                entity_values=list(u.entities.values()),
+                                confidence=u.confidence,
+                            )
+                            for u in c.utterances
+                        ],
+                    )
+                )
         self.pub.publish(msg)

@@ -21,6 +21,13 @@ from typing import Any
 import rospy
 import tf2_ros
 import yaml
+
+from interaction_manager.dialogue import Conversation, DialogueTracker, Utterance
+from interaction_manager.executor import Event
+from interaction_manager.manager import PlanManager, PlanView, TaskView
+from interaction_manager.petri import PlanError, load_library
+from interaction_manager.ros_behaviours import BehaviourConfig, BehaviourController
+from interaction_manager.social import ENGAGEMENT_NAMES, diff_events
 from spring_nvb_msgs.msg import (
     DialogueState,
     InteractionState,
@@ -42,13 +49,6 @@ from spring_nvb_msgs.srv import (
     StopPlan,
     StopPlanResponse,
 )
-
-from interaction_manager.dialogue import Conversation, DialogueTracker, Utterance
-from interaction_manager.executor import Event
-from interaction_manager.manager import PlanManager, PlanView, TaskView
-from interaction_manager.petri import PlanError, load_library
-from interaction_manager.ros_behaviours import BehaviourConfig, BehaviourController
-from interaction_manager.social import ENGAGEMENT_NAMES, diff_events
 
 NODE_NAME = "interaction_manager"
 
@@ -72,7 +72,9 @@ class ManagerConfig:
         for name in ("rate_hz", "status_period_s", "social_stale_s"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"interaction_manager.{name}: {value!r} must be a finite number > 0")
+                raise ValueError(
+                    f"interaction_manager.{name}: {value!r} must be a finite number > 0"
+                )
 
     @classmethod
     def from_params(cls, params: Mapping[str, Any]) -> ManagerConfig:
@@ -106,25 +108,40 @@ def task_target(t: TaskView) -> str:
 
 
 def task_msg(t: TaskView) -> TaskState:
-    return TaskState(plan=t.plan, request_id=t.request_id, kind=t.kind, target=task_target(t),
-                     explanation=t.explanation, started=rospy.Time.from_sec(max(t.started_at, 0.0)))
+    return TaskState(
+        plan=t.plan,
+        request_id=t.request_id,
+        kind=t.kind,
+        target=task_target(t),
+        explanation=t.explanation,
+        started=rospy.Time.from_sec(max(t.started_at, 0.0)),
+    )
 
 
 def status_msg(v: PlanView, description: str) -> PlanStatus:
     return PlanStatus(
-        name=v.name, description=description, state=v.state, message=v.message,
-        explanation=v.explanation, arguments=[f"{k}={json.dumps(a)}" for k, a in v.args.items()],
-        marked_places=list(v.marking), tokens=[min(n, 65535) for n in v.marking.values()],
-        tasks=[task_msg(t) for t in v.tasks], missing_capabilities=list(v.missing_capabilities),
-        started=rospy.Time.from_sec(max(v.started_at, 0.0)), ended=rospy.Time.from_sec(max(v.ended_at, 0.0)),
-    )  # fmt: skip
+        name=v.name,
+        description=description,
+        state=v.state,
+        message=v.message,
+        explanation=v.explanation,
+        arguments=[f"{k}={json.dumps(a)}" for k, a in v.args.items()],
+        marked_places=list(v.marking),
+        tokens=[min(n, 65535) for n in v.marking.values()],
+        tasks=[task_msg(t) for t in v.tasks],
+        missing_capabilities=list(v.missing_capabilities),
+        started=rospy.Time.from_sec(max(v.started_at, 0.0)),
+        ended=rospy.Time.from_sec(max(v.ended_at, 0.0)),
+    )
 
 
 def social_facts(msg: SocialState) -> dict[str, Any]:
     """The knowledge-base view of a SocialState message (as SocialState.facts() in the core)."""
     people = {}
     for p in msg.persons:
-        level = ENGAGEMENT_NAMES[p.engagement] if p.engagement < len(ENGAGEMENT_NAMES) else "unknown"
+        level = (
+            ENGAGEMENT_NAMES[p.engagement] if p.engagement < len(ENGAGEMENT_NAMES) else "unknown"
+        )
         people[p.id] = {
             "id": p.id, "present": True, "x": p.x, "y": p.y, "distance": round(p.distance, 2),
             "gaze_angle": p.gaze_angle, "bearing": p.bearing, "speed": p.speed,
@@ -160,7 +177,10 @@ class ManagerNode:
         self.library = load_library(config.plans_dir)
         for name in config.autostart:
             if name not in self.library:
-                raise ValueError(f"interaction_manager.autostart: unknown plan {name!r}; plans: {sorted(self.library)}")
+                raise ValueError(
+                    f"interaction_manager.autostart: unknown plan {name!r}; "
+                    f"plans: {sorted(self.library)}"
+                )
         self.places = self._places(config.world_file)
         self.behaviours = BehaviourController(behaviours_config, self.places)
         self.manager = PlanManager(self.library, self.behaviours)
@@ -175,11 +195,15 @@ class ManagerNode:
         self._tf = tf2_ros.Buffer()
         self._tf_listener = tf2_ros.TransformListener(self._tf)
         self.plans_pub = rospy.Publisher("~plans", PlanStatusArray, queue_size=5, latch=True)
-        self.state_pub = rospy.Publisher("~interaction_state", InteractionState, queue_size=20, latch=True)
+        self.state_pub = rospy.Publisher(
+            "~interaction_state", InteractionState, queue_size=20, latch=True
+        )
         self.outputs_pub = rospy.Publisher("~plan_outputs", PlanOutput, queue_size=20)
         self._subs = [
             rospy.Subscriber(config.social_state_topic, SocialState, self._on_social, queue_size=1),
-            rospy.Subscriber(config.dialogue_state_topic, DialogueState, self._on_dialogue, queue_size=5),
+            rospy.Subscriber(
+                config.dialogue_state_topic, DialogueState, self._on_dialogue, queue_size=5
+            ),
         ]
         self._services = [
             rospy.Service("~list_plans", ListPlans, self._srv_list),
@@ -195,7 +219,9 @@ class ManagerNode:
                 rospy.loginfo("interaction_manager: started %s", name)
         self._timer = rospy.Timer(rospy.Duration(1.0 / config.rate_hz), self._on_timer)
         rospy.on_shutdown(self.shutdown)
-        rospy.loginfo("interaction_manager: %d plans (%s)", len(self.library), ", ".join(sorted(self.library)))
+        rospy.loginfo(
+            "interaction_manager: %d plans (%s)", len(self.library), ", ".join(sorted(self.library))
+        )
 
     @staticmethod
     def _places(world_file: str) -> dict[str, list[float]]:
@@ -252,8 +278,14 @@ class ManagerNode:
 
     def _robot(self) -> dict[str, float]:
         try:
-            tf = self._tf.lookup_transform(self.config.map_frame, self.config.base_frame, rospy.Time(0))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+            tf = self._tf.lookup_transform(
+                self.config.map_frame, self.config.base_frame, rospy.Time(0)
+            )
+        except (
+            tf2_ros.LookupException,
+            tf2_ros.ConnectivityException,
+            tf2_ros.ExtrapolationException,
+        ):
             return {}
         q, t = tf.transform.rotation, tf.transform.translation
         theta = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
@@ -261,20 +293,28 @@ class ManagerNode:
 
     def _publish(self, now: float) -> None:
         views = self.manager.views()
-        key = tuple((v.name, v.state, v.explanation, tuple(t.request_id for t in v.tasks)) for v in views)
+        key = tuple(
+            (v.name, v.state, v.explanation, tuple(t.request_id for t in v.tasks)) for v in views
+        )
         if key == self._last_published and now - self._last_status_t < self.config.status_period_s:
             return
         changed = key != self._last_published
         self._last_published, self._last_status_t = key, now
         stamp = rospy.Time.now()
-        arr = PlanStatusArray(plans=[status_msg(v, self.library[v.name].description) for v in views])
+        arr = PlanStatusArray(
+            plans=[status_msg(v, self.library[v.name].description) for v in views]
+        )
         arr.header.stamp = stamp
         self.plans_pub.publish(arr)
         running = [v for v in views if v.state == "running"]
         focus = [v for v in running if v.name != "warmup"] or running
         summary = "; ".join(f"{v.name}: {v.explanation}" for v in focus) or "no plan running"
-        state = InteractionState(summary=summary, running_plans=[v.name for v in running],
-                                 tasks=[task_msg(t) for t in self.manager.tasks()], last_event=self._last_event)
+        state = InteractionState(
+            summary=summary,
+            running_plans=[v.name for v in running],
+            tasks=[task_msg(t) for t in self.manager.tasks()],
+            last_event=self._last_event,
+        )
         state.header.stamp = stamp
         self.state_pub.publish(state)
         if changed:
@@ -284,10 +324,17 @@ class ManagerNode:
     def _srv_list(self, _req: Any) -> ListPlansResponse:
         with self._lock:
             names = sorted(self.library)
-            args = [", ".join(f"{k} (required)" if v is None else f"{k}={v}"
-                              for k, v in self.library[n].arguments.items()) for n in names]
+            args = [
+                ", ".join(
+                    f"{k} (required)" if v is None else f"{k}={v}"
+                    for k, v in self.library[n].arguments.items()
+                )
+                for n in names
+            ]
             missing = ["; ".join(self.manager.missing_capabilities(n)) for n in names]
-            return ListPlansResponse(names, [self.library[n].description for n in names], args, missing)
+            return ListPlansResponse(
+                names, [self.library[n].description for n in names], args, missing
+            )
 
     def _srv_start(self, req: Any) -> StartPlanResponse:
         with self._lock:
@@ -303,7 +350,9 @@ class ManagerNode:
     def _srv_stop(self, req: Any) -> StopPlanResponse:
         with self._lock:
             if req.name not in self.library:
-                return StopPlanResponse(False, f"unknown plan {req.name!r}; plans: {', '.join(sorted(self.library))}")
+                return StopPlanResponse(
+                    False, f"unknown plan {req.name!r}; plans: {', '.join(sorted(self.library))}"
+                )
             if self.manager.stop(req.name, now=rospy.get_time(), reason="stopped on request"):
                 return StopPlanResponse(True, f"stopped {req.name}; its actions were cancelled")
             return StopPlanResponse(False, f"plan {req.name!r} is not running")

@@ -17,11 +17,16 @@ from typing import Any
 
 import rospy
 import tf2_ros
-from hri_msgs.msg import EngagementLevel
 from spring_common.ros_people import PeopleListener
-from spring_nvb_msgs.msg import PersonState, SocialGroup, SocialState
 
-from interaction_manager.social import ENGAGEMENT_NAMES, Observation, SocialParams, SocialStateAnalyzer
+from hri_msgs.msg import EngagementLevel
+from interaction_manager.social import (
+    ENGAGEMENT_NAMES,
+    Observation,
+    SocialParams,
+    SocialStateAnalyzer,
+)
+from spring_nvb_msgs.msg import PersonState, SocialGroup, SocialState
 
 
 @dataclass(frozen=True)
@@ -56,10 +61,20 @@ class SocialStateNode:
 
     def _robot(self) -> tuple[float, float, float]:
         try:
-            tf = self._tf.lookup_transform(self.config.map_frame, self.config.base_frame, rospy.Time(0))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
-            rospy.logwarn_throttle(10.0, "social_state: no robot pose %s -> %s yet",
-                                   self.config.map_frame, self.config.base_frame)
+            tf = self._tf.lookup_transform(
+                self.config.map_frame, self.config.base_frame, rospy.Time(0)
+            )
+        except (
+            tf2_ros.LookupException,
+            tf2_ros.ConnectivityException,
+            tf2_ros.ExtrapolationException,
+        ):
+            rospy.logwarn_throttle(
+                10.0,
+                "social_state: no robot pose %s -> %s yet",
+                self.config.map_frame,
+                self.config.base_frame,
+            )
             return (math.nan, math.nan, math.nan)
         q, t = tf.transform.rotation, tf.transform.translation
         return (t.x, t.y, math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z)))
@@ -75,7 +90,17 @@ class SocialStateNode:
         now = rospy.get_time()
         persons = self.people.persons()
         observations = [
-            Observation(p.id, p.x, p.y, p.yaw, p.vx, p.vy, int(p.posture), bool(p.speaking), p.group_id or "")
+            Observation(
+                p.id,
+                p.x,
+                p.y,
+                p.yaw,
+                p.vx,
+                p.vy,
+                int(p.posture),
+                bool(p.speaking),
+                p.group_id or "",
+            )
             for p in persons.values()
         ]
         state = self.analyzer.update(now, self._robot(), observations, self.people.groups())
@@ -83,13 +108,26 @@ class SocialStateNode:
         msg.header.stamp = rospy.Time.now()
         msg.header.frame_id = self.config.map_frame
         for f in state.people.values():
-            msg.persons.append(PersonState(
-                id=f.id, x=f.x, y=f.y, distance=f.distance, gaze_angle=f.gaze_angle, bearing=f.bearing,
-                speed=f.speed, posture=f.posture, group_id=f.group, speaking=f.speaking, facing=f.facing,
-                wants_to_interact=f.wants_to_interact, reason=f.reason,
-                engagement=ENGAGEMENT_NAMES.index(f.engagement), engagement_score=f.engagement_score,
-                first_seen=rospy.Time.from_sec(f.first_seen),
-            ))  # fmt: skip
+            msg.persons.append(
+                PersonState(
+                    id=f.id,
+                    x=f.x,
+                    y=f.y,
+                    distance=f.distance,
+                    gaze_angle=f.gaze_angle,
+                    bearing=f.bearing,
+                    speed=f.speed,
+                    posture=f.posture,
+                    group_id=f.group,
+                    speaking=f.speaking,
+                    facing=f.facing,
+                    wants_to_interact=f.wants_to_interact,
+                    reason=f.reason,
+                    engagement=ENGAGEMENT_NAMES.index(f.engagement),
+                    engagement_score=f.engagement_score,
+                    first_seen=rospy.Time.from_sec(f.first_seen),
+                )
+            )
         msg.groups = [SocialGroup(id=g, members=m) for g, m in state.groups.items()]
         self.pub.publish(msg)
         if self.config.publish_engagement:
@@ -101,7 +139,9 @@ class SocialStateNode:
         for pid, f in state.people.items():
             pub = self._engagement_pubs.get(pid)
             if pub is None:
-                pub = rospy.Publisher(f"/humans/persons/{pid}/engagement_status", EngagementLevel, queue_size=1)
+                pub = rospy.Publisher(
+                    f"/humans/persons/{pid}/engagement_status", EngagementLevel, queue_size=1
+                )
                 self._engagement_pubs[pid] = pub
             msg = EngagementLevel(level=ENGAGEMENT_NAMES.index(f.engagement))
             msg.header.stamp = rospy.Time.now()

@@ -52,8 +52,10 @@ class SocialParams:
 
     def __post_init__(self) -> None:
         for name, value in asdict(self).items():
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
-                math.isfinite(value) and value > 0
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or not (math.isfinite(value) and value > 0)
             ):
                 raise ValueError(f"social_state.{name}: {value!r} must be a finite number > 0")
         if not self.engaging_threshold < self.engaged_threshold <= 1.0:
@@ -67,7 +69,12 @@ class SocialParams:
         unknown = set(d) - set(cls.__dataclass_fields__)
         if unknown:
             raise ValueError(f"social_state: unknown parameter(s) {sorted(unknown)}")
-        return cls(**{k: float(v) if isinstance(v, int) and not isinstance(v, bool) else v for k, v in d.items()})
+        return cls(
+            **{
+                k: float(v) if isinstance(v, int) and not isinstance(v, bool) else v
+                for k, v in d.items()
+            }
+        )
 
 
 @dataclass(frozen=True)
@@ -268,7 +275,9 @@ class SocialStateAnalyzer:
                 gaze_angle=gaze,
                 bearing=wrap(math.atan2(-dy, -dx) - rth),
                 speed=math.hypot(o.vx, o.vy),
-                posture=POSTURE_NAMES[o.posture] if 0 <= o.posture < len(POSTURE_NAMES) else "other",
+                posture=POSTURE_NAMES[o.posture]
+                if 0 <= o.posture < len(POSTURE_NAMES)
+                else "other",
                 group=o.group,
                 speaking=o.speaking,
                 facing=abs(gaze) <= self.params.facing_tolerance_rad,
@@ -306,7 +315,9 @@ def diff_events(before: Mapping[str, Any], after: Mapping[str, Any]) -> list[Eve
     for pid in sorted(new):
         f, was = new[pid], old.get(pid, {})
         if f.get("wants_to_interact") and not was.get("wants_to_interact"):
-            events.append(Event("wants_to_interact", {"person": pid, "reason": f.get("reason", "")}))
+            events.append(
+                Event("wants_to_interact", {"person": pid, "reason": f.get("reason", "")})
+            )
         if f.get("engagement") != was.get("engagement", "unknown"):
             events.append(Event("engagement", {"person": pid, "level": f.get("engagement")}))
     og, ng = before.get("groups", {}), after.get("groups", {})

@@ -1,4 +1,4 @@
-"""Stub action outcomes for tests and dry runs: a behaviour port whose outcomes the caller decides."""
+"""Stub action outcomes for tests and dry runs: a behaviour port whose outcomes the caller sets."""
 
 from __future__ import annotations
 

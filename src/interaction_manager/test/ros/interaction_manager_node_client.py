@@ -15,9 +15,12 @@ import rospy
 import rostest
 import tf2_ros
 from geometry_msgs.msg import TransformStamped, Twist
-from hri_msgs.msg import EngagementLevel, IdsList, LiveSpeech
 from spring_common.testing import wait_for
+from std_msgs.msg import String
+
+from hri_msgs.msg import EngagementLevel, IdsList, LiveSpeech
 from spring_nvb_msgs.msg import (
+    DialogueState,
     GestureAction,
     GestureResult,
     InteractionState,
@@ -25,13 +28,11 @@ from spring_nvb_msgs.msg import (
     LookAtResult,
     NavigateAction,
     NavigateResult,
-    DialogueState,
     PersonState,
     RobotSpeech,
     SocialState,
 )
 from spring_nvb_msgs.srv import GetPlanStatus, ListPlans, SendToPlan, StartPlan, StopPlan
-from std_msgs.msg import String
 
 NS = "/interaction_manager"
 
@@ -149,21 +150,35 @@ class TestInteractionManagerNode(unittest.TestCase):
         return p
 
     def wait_state(self, name: str, state: str, timeout_s: float = 15.0):
-        return wait_for(lambda: self.plan(name).state == state and self.plan(name), timeout_s,
-                        f"plan {name} {state} (now {self.plan(name).state}: {self.plan(name).message})")
+        return wait_for(
+            lambda: self.plan(name).state == state and self.plan(name),
+            timeout_s,
+            f"plan {name} {state} (now {self.plan(name).state}: {self.plan(name).message})",
+        )
 
     def person_seen(self, pid: str, present: bool = True, timeout_s: float = 10.0) -> None:
-        wait_for(lambda: self.social.last is not None
-                 and (pid in [p.id for p in self.social.last.persons]) == present,
-                 timeout_s, f"{pid} {'in' if present else 'out of'} the social state")
+        wait_for(
+            lambda: (
+                self.social.last is not None
+                and (pid in [p.id for p in self.social.last.persons]) == present
+            ),
+            timeout_s,
+            f"{pid} {'in' if present else 'out of'} the social state",
+        )
 
     @classmethod
     def ensure_servers(cls) -> None:
         if not cls.servers:
             cls.servers = {
-                "navigate": ScriptedServer("/behaviour/navigate", NavigateAction, NavigateResult, nav_ok),
-                "look_at": ScriptedServer("/behaviour/look_at", LookAtAction, LookAtResult, look_ok),
-                "gesture": ScriptedServer("/behaviour/gesture", GestureAction, GestureResult, gesture_ok),
+                "navigate": ScriptedServer(
+                    "/behaviour/navigate", NavigateAction, NavigateResult, nav_ok
+                ),
+                "look_at": ScriptedServer(
+                    "/behaviour/look_at", LookAtAction, LookAtResult, look_ok
+                ),
+                "gesture": ScriptedServer(
+                    "/behaviour/gesture", GestureAction, GestureResult, gesture_ok
+                ),
             }
 
     # -- before any behaviour server runs ---------------------------------------------------
@@ -186,12 +201,18 @@ class TestInteractionManagerNode(unittest.TestCase):
     def test_01_bad_requests_get_clear_answers_and_the_node_keeps_running(self):
         r = self.start("nope", [])
         self.assertFalse(r.success)
-        self.assertEqual(r.message, "unknown plan 'nope'; plans: approach_and_greet, guide, idle, join_group, warmup")
+        self.assertEqual(
+            r.message,
+            "unknown plan 'nope'; plans: approach_and_greet, guide, idle, join_group, warmup",
+        )
         r = self.start("guide", ["person"])
         self.assertFalse(r.success)
         self.assertIn("'person' is not key=value", r.message)
         r = self.start("guide", ["person=p7", "colour=red", "place=entrance"])
-        self.assertEqual((r.success, r.message.split(";")[0]), (False, "plan guide: unknown argument(s) ['colour']"))
+        self.assertEqual(
+            (r.success, r.message.split(";")[0]),
+            (False, "plan guide: unknown argument(s) ['colour']"),
+        )
         self.assertFalse(self.stop("idle").success)
         self.assertFalse(self.send("idle", ["x=1"], "", []).success)
         self.assertFalse(self.status("nope").success)
@@ -199,10 +220,14 @@ class TestInteractionManagerNode(unittest.TestCase):
         bad = rospy.Publisher(f"{NS}/social_state", SocialState, queue_size=1)
         wait_for(lambda: bad.get_num_connections() > 0, 5.0, "manager subscribed")
         msg = SocialState()
-        msg.persons.append(PersonState(id="px", distance=float("nan"), engagement=99, wants_to_interact=True))
+        msg.persons.append(
+            PersonState(id="px", distance=float("nan"), engagement=99, wants_to_interact=True)
+        )
         bad.publish(msg)
         self.assertTrue(self.start("approach_and_greet", ["target=px"]).success)
-        p = self.wait_state("approach_and_greet", "failed")  # NaN distance: never "near", fails cleanly
+        p = self.wait_state(
+            "approach_and_greet", "failed"
+        )  # NaN distance: never "near", fails cleanly
         self.assertIn("unavailable", p.message)
         bad.unregister()
         self.assertTrue(self.list().names)  # still answering
@@ -215,8 +240,13 @@ class TestInteractionManagerNode(unittest.TestCase):
         r = self.start("approach_and_greet", ["target=p7", "greeting=Hello p7!"])
         self.assertTrue(r.success, r.message)
         self.assertNotIn("warning", r.message)
-        wait_for(lambda: any(t.kind == "navigate" for t in (self.state.last.tasks if self.state.last else [])),
-                 10.0, "the navigate task in the interaction state")
+        wait_for(
+            lambda: any(
+                t.kind == "navigate" for t in (self.state.last.tasks if self.state.last else [])
+            ),
+            10.0,
+            "the navigate task in the interaction state",
+        )
         task = next(t for t in self.state.last.tasks if t.kind == "navigate")
         self.assertEqual((task.plan, task.target), ("approach_and_greet", "p7"))
         self.assertTrue(task.explanation.startswith("approaching person p7"), task.explanation)
@@ -225,7 +255,9 @@ class TestInteractionManagerNode(unittest.TestCase):
         goal = self.servers["navigate"].goals[-1]
         self.assertEqual((goal.target_type, goal.target_id, goal.mode), (1, "p7", 1))
         self.assertEqual(self.servers["gesture"].goals[-1].name, "wave")
-        said = wait_for(lambda: [m for m in self.speech.msgs if m.text == "Hello p7!"], 5.0, "the greeting")
+        said = wait_for(
+            lambda: [m for m in self.speech.msgs if m.text == "Hello p7!"], 5.0, "the greeting"
+        )
         self.assertGreater(said[0].duration, 0.3)
         self.assertTrue(said[0].wav_path.endswith(".wav"))
 
@@ -245,7 +277,9 @@ class TestInteractionManagerNode(unittest.TestCase):
             wait_for(lambda: len(self.nav_vel.msgs) > zero_twists, 5.0, "a zero twist on nav_vel")
             self.assertEqual(self.nav_vel.last.linear.x, 0.0)
             p = self.plan("approach_and_greet")
-            self.assertEqual((p.state, p.message, list(p.tasks)), ("stopped", "stopped on request", []))
+            self.assertEqual(
+                (p.state, p.message, list(p.tasks)), ("stopped", "stopped on request", [])
+            )
         finally:
             nav.hold = False
 
@@ -268,18 +302,29 @@ class TestInteractionManagerNode(unittest.TestCase):
 
     def test_13_social_state_wants_to_interact_and_engagement(self):
         levels: list[int] = []
-        sub = rospy.Subscriber("/humans/persons/p9/engagement_status", EngagementLevel,
-                               lambda m: levels.append(m.level))
+        sub = rospy.Subscriber(
+            "/humans/persons/p9/engagement_status",
+            EngagementLevel,
+            lambda m: levels.append(m.level),
+        )
         self.scene.place("p9", 1.0, -0.5)
         self.person_seen("p9")
         wait_for(lambda: EngagementLevel.ENGAGED in levels, 15.0, "p9 engaged")
-        p9 = wait_for(lambda: next((p for p in self.social.last.persons if p.id == "p9" and p.wants_to_interact), None),
-                      10.0, "p9 wants to interact")
+        p9 = wait_for(
+            lambda: next(
+                (p for p in self.social.last.persons if p.id == "p9" and p.wants_to_interact), None
+            ),
+            10.0,
+            "p9 wants to interact",
+        )
         self.assertTrue(p9.reason.startswith("facing the robot within 2.5 m for 2 s"), p9.reason)
         self.assertAlmostEqual(p9.distance, math.hypot(1.0, 0.5), places=2)
         self.scene.place("p9", 1.0, -0.5, facing_robot=False)
-        wait_for(lambda: levels[-1] in (EngagementLevel.DISENGAGING, EngagementLevel.DISENGAGED), 15.0,
-                 "p9 disengaging")
+        wait_for(
+            lambda: levels[-1] in (EngagementLevel.DISENGAGING, EngagementLevel.DISENGAGED),
+            15.0,
+            "p9 disengaging",
+        )
         sub.unregister()
         self.scene.remove("p9")
 
@@ -288,9 +333,14 @@ class TestInteractionManagerNode(unittest.TestCase):
         self.assertTrue(self.start("warmup", []).success)
         self.wait_state("idle", "running")
         self.scene.place("p5", 1.5, 0.3)
-        wait_for(lambda: self.plan("approach_and_greet").state == "running"
-                 and "p5" in " ".join(self.plan("approach_and_greet").arguments), 15.0,
-                 "warmup starts approach_and_greet for p5")
+        wait_for(
+            lambda: (
+                self.plan("approach_and_greet").state == "running"
+                and "p5" in " ".join(self.plan("approach_and_greet").arguments)
+            ),
+            15.0,
+            "warmup starts approach_and_greet for p5",
+        )
         self.wait_state("approach_and_greet", "succeeded", 20.0)
         # p5 asks for the reception desk: LiveSpeech on its voice -> stand-in -> intent -> guide
         voice = rospy.Publisher("/humans/persons/p5/voice_id", String, queue_size=1, latch=True)
@@ -298,9 +348,23 @@ class TestInteractionManagerNode(unittest.TestCase):
         speech = rospy.Publisher("/humans/voices/v5/speech", LiveSpeech, queue_size=1)
         wait_for(lambda: speech.get_num_connections() > 0, 10.0, "the stand-in hears voice v5")
         speech.publish(LiveSpeech(final="Where is the reception desk?", confidence=0.9))
-        wait_for(lambda: self.dialogue.last and any(u.intent == "guide_request" for c in self.dialogue.last.conversations
-                                                    for u in c.utterances), 10.0, "the guide_request intent")
-        wait_for(lambda: self.plan("guide").state in ("running", "succeeded"), 10.0, "warmup starts guide")
+        wait_for(
+            lambda: (
+                self.dialogue.last
+                and any(
+                    u.intent == "guide_request"
+                    for c in self.dialogue.last.conversations
+                    for u in c.utterances
+                )
+            ),
+            10.0,
+            "the guide_request intent",
+        )
+        wait_for(
+            lambda: self.plan("guide").state in ("running", "succeeded"),
+            10.0,
+            "warmup starts guide",
+        )
         p = self.wait_state("guide", "succeeded", 20.0)
         self.assertIn('place="reception_desk"', p.arguments)
         goal = self.servers["navigate"].goals[-1]

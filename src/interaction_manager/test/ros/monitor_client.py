@@ -22,12 +22,12 @@ import rospy
 import rostest
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
-from hri_msgs.msg import IdsList, LiveSpeech
 from nav_msgs.msg import OccupancyGrid
 from rosgraph_msgs.msg import Log
+from spring_common.testing import wait_for
 from std_msgs.msg import String
 
-from spring_common.testing import wait_for
+from hri_msgs.msg import IdsList, LiveSpeech
 
 TOKEN = "monitor-test-token"
 
@@ -46,13 +46,18 @@ class World:
 
     def __init__(self) -> None:
         self.lock = threading.Lock()
-        self.poses = {"odom": ("map", 0.0, 0.0, 0.0), "base_footprint": ("odom", 1.0, 0.5, 0.3),
-                      "person_p1": ("map", 2.0, 1.0, math.pi), "person_p2": ("map", math.nan, 0, 0)}
+        self.poses = {
+            "odom": ("map", 0.0, 0.0, 0.0),
+            "base_footprint": ("odom", 1.0, 0.5, 0.3),
+            "person_p1": ("map", 2.0, 1.0, math.pi),
+            "person_p2": ("map", math.nan, 0, 0),
+        }
         self.tf = tf2_ros.TransformBroadcaster()
         self.tracked = rospy.Publisher("/humans/persons/tracked", IdsList, queue_size=1)
         self.map = rospy.Publisher("/map", OccupancyGrid, queue_size=1, latch=True)
-        self.voice_id = rospy.Publisher("/humans/persons/p1/voice_id", String, queue_size=1,
-                                        latch=True)
+        self.voice_id = rospy.Publisher(
+            "/humans/persons/p1/voice_id", String, queue_size=1, latch=True
+        )
         self.speech = rospy.Publisher("/humans/voices/v1/speech", LiveSpeech, queue_size=5)
         self.timer = rospy.Timer(rospy.Duration(0.05), self.tick)
 
@@ -97,8 +102,12 @@ class TestMonitorNode(unittest.TestCase):
         headers = {"Content-Type": "application/json"}
         if token:
             headers["X-Monitor-Token"] = token
-        req = urllib.request.Request(f"{self.url}api/override/{name}", method="POST",
-                                     data=json.dumps(body).encode(), headers=headers)
+        req = urllib.request.Request(
+            f"{self.url}api/override/{name}",
+            method="POST",
+            data=json.dumps(body).encode(),
+            headers=headers,
+        )
         try:
             with urllib.request.urlopen(req, timeout=10) as r:
                 return r.status, json.loads(r.read())
@@ -110,8 +119,11 @@ class TestMonitorNode(unittest.TestCase):
 
     def test_map(self) -> None:
         self.world.publish_map(4, 3, [0, 0, 0, 100, -1, 0, 0, 100, 0, 0, 0, 100])
-        m = wait_for(lambda: (v := self.get("/api/map")[1]) and v.get("width") == 4 and v,
-                     10.0, "the 4 x 3 map in /api/map")
+        m = wait_for(
+            lambda: (v := self.get("/api/map")[1]) and v.get("width") == 4 and v,
+            10.0,
+            "the 4 x 3 map in /api/map",
+        )
         self.assertEqual((m["height"], m["resolution_m"], m["origin"][:2]), (3, 0.1, [-2.0, -1.0]))
         # a malformed grid (12 cells announced as 5 x 5) is ignored with a warning; the map stays
         warned = threading.Event()
@@ -131,8 +143,11 @@ class TestMonitorNode(unittest.TestCase):
         self.assertIsNotNone(robot["radius_m"], "radius from /robot_description expected")
 
     def test_people_and_a_non_finite_pose(self) -> None:
-        people = wait_for(lambda: (ps := self.scene()["people"]) and abs(ps[0]["x"] - 2.0) < 0.01
-                          and ps, 10.0, "p1 at x = 2 in the scene")
+        people = wait_for(
+            lambda: (ps := self.scene()["people"]) and abs(ps[0]["x"] - 2.0) < 0.01 and ps,
+            10.0,
+            "p1 at x = 2 in the scene",
+        )
         self.assertEqual([p["id"] for p in people], ["p1"], "p2 has a NaN pose: not drawn")
         self.assertAlmostEqual(people[0]["y"], 1.0, places=2)
         self.assertEqual(people[0]["posture"], "standing")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-
 from interaction_manager.petri import load_library
 from interaction_manager.testing import PLANS_DIR, StubPort
 

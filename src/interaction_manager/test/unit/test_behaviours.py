@@ -5,15 +5,24 @@ from __future__ import annotations
 import wave
 
 import pytest
-
 from interaction_manager.behaviours import BehaviourError, goal_fields, outcome_of, synthesize
 
 
 def test_navigate_goal_fields():
-    g = goal_fields("navigate", {"target_type": "person", "target_id": "p7", "mode": "join", "timeout": 30})
-    assert g == {"target_type": 1, "target_id": "p7", "pose": [0.0, 0.0, 0.0], "frame_id": "map",
-                 "mode": 1, "timeout": 30.0}
-    g = goal_fields("navigate", {"target_id": "p7", "mode": "guide", "place": "desk"}, {"desk": [1, 2, 3]})
+    g = goal_fields(
+        "navigate", {"target_type": "person", "target_id": "p7", "mode": "join", "timeout": 30}
+    )
+    assert g == {
+        "target_type": 1,
+        "target_id": "p7",
+        "pose": [0.0, 0.0, 0.0],
+        "frame_id": "map",
+        "mode": 1,
+        "timeout": 30.0,
+    }
+    g = goal_fields(
+        "navigate", {"target_id": "p7", "mode": "guide", "place": "desk"}, {"desk": [1, 2, 3]}
+    )
     assert (g["target_type"], g["mode"], g["pose"]) == (1, 3, [1.0, 2.0, 3.0])
 
 
@@ -38,9 +47,16 @@ def test_bad_parameters_raise(kind, params, message):
 
 @pytest.mark.parametrize(
     "kind, code, outcome",
-    [("navigate", 0, "succeeded"), ("navigate", 1, "timed_out"), ("navigate", 3, "invalid"),
-     ("look_at", 5, "target_lost"), ("gesture", 1, "succeeded"), ("gesture", -1, "invalid"),
-     ("gesture", -3, "failed"), ("navigate", 99, "failed")],
+    [
+        ("navigate", 0, "succeeded"),
+        ("navigate", 1, "timed_out"),
+        ("navigate", 3, "invalid"),
+        ("look_at", 5, "target_lost"),
+        ("gesture", 1, "succeeded"),
+        ("gesture", -1, "invalid"),
+        ("gesture", -3, "failed"),
+        ("navigate", 99, "failed"),
+    ],
 )
 def test_outcomes(kind, code, outcome):
     assert outcome_of(kind, code, "").outcome == outcome

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-
 from interaction_manager.dialogue import ROBOT, DialogueTracker, IntentRule, ScriptedConversation
 
 
@@ -37,7 +36,10 @@ def test_tracker_turns_new_utterances_into_events_once():
     bot, tracker = ScriptedConversation(), DialogueTracker()
     bot.hear(0.0, "p7", "Where is the reception desk?")
     events = tracker.update(list(bot.conversations.values()))
-    assert [(e.name, e.data.get("intent")) for e in events] == [("speech", None), ("intent", "guide_request")]
+    assert [(e.name, e.data.get("intent")) for e in events] == [
+        ("speech", None),
+        ("intent", "guide_request"),
+    ]
     assert events[1].data["place"] == "reception_desk" and events[1].data["speaker"] == "p7"
     assert tracker.facts["last_intent"] == "guide_request" and tracker.facts["active"]
     assert tracker.update(list(bot.conversations.values())) == []  # nothing new
@@ -46,7 +48,9 @@ def test_tracker_turns_new_utterances_into_events_once():
 
 
 def test_bad_rule_is_rejected():
-    with pytest.raises(ValueError, match=r"intents.patterns\[0\]: '\(' is not a regular expression"):
+    with pytest.raises(
+        ValueError, match=r"intents.patterns\[0\]: '\(' is not a regular expression"
+    ):
         IntentRule.from_dict({"intent": "x", "patterns": ["("]})
     with pytest.raises(ValueError, match="expected {intent: NAME"):
         IntentRule.from_dict({"patterns": ["x"]})

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-
 from interaction_manager.actions import ActionOutcome
 from interaction_manager.executor import FAILED, RUNNING, STOPPED, SUCCEEDED, Event, PlanRun
 from interaction_manager.petri import PlanError, net_from_dict
@@ -28,8 +27,17 @@ def say(text="hi"):
 
 
 def test_chain_fires_to_quiescence_and_succeeds(port):
-    run = PlanRun(net([{"name": "ab", "inputs": ["a"], "outputs": ["b"]},
-                       {"name": "bdone", "inputs": ["b"], "outputs": ["done"]}]), {}, 0.0, port)
+    run = PlanRun(
+        net(
+            [
+                {"name": "ab", "inputs": ["a"], "outputs": ["b"]},
+                {"name": "bdone", "inputs": ["b"], "outputs": ["done"]},
+            ]
+        ),
+        {},
+        0.0,
+        port,
+    )
     run.step(0.0)
     assert run.state == SUCCEEDED
     assert [f.transition for f in run.history][:2] == ["ab", "bdone"]
@@ -51,8 +59,18 @@ def test_concurrent_branches_run_actions_at_once_and_join(port):
     n = net(
         [
             {"name": "fork", "inputs": ["a"], "outputs": ["b", "c"]},
-            {"name": "left", "inputs": ["b"], "action": say("l"), "outcomes": {"succeeded": "d", "failed": "failed"}},
-            {"name": "right", "inputs": ["c"], "action": say("r"), "outcomes": {"succeeded": "d", "failed": "failed"}},
+            {
+                "name": "left",
+                "inputs": ["b"],
+                "action": say("l"),
+                "outcomes": {"succeeded": "d", "failed": "failed"},
+            },
+            {
+                "name": "right",
+                "inputs": ["c"],
+                "action": say("r"),
+                "outcomes": {"succeeded": "d", "failed": "failed"},
+            },
             {"name": "join", "inputs": {"d": 2}, "outputs": ["done"]},
         ]
     )
@@ -68,7 +86,9 @@ def test_concurrent_branches_run_actions_at_once_and_join(port):
     assert run.state == SUCCEEDED
 
 
-@pytest.mark.parametrize("priorities, winner", [((0, 0), "first"), ((0, 5), "second"), ((3, 1), "first")])
+@pytest.mark.parametrize(
+    "priorities, winner", [((0, 0), "first"), ((0, 5), "second"), ((3, 1), "first")]
+)
 def test_conflict_is_resolved_by_priority_then_order(port, priorities, winner):
     n = net(
         [
@@ -85,8 +105,10 @@ def test_conflict_is_resolved_by_priority_then_order(port, priorities, winner):
 
 
 def test_guard_waits_for_knowledge(port):
-    n = net([{"name": "go", "inputs": ["a"], "outputs": ["done"], "guard": "ready and count >= 2"}],
-            knowledge={"ready": False, "count": 0})
+    n = net(
+        [{"name": "go", "inputs": ["a"], "outputs": ["done"], "guard": "ready and count >= 2"}],
+        knowledge={"ready": False, "count": 0},
+    )
     run = PlanRun(n, {}, 0.0, port)
     run.step(0.0)
     assert run.state == RUNNING and run.marking["a"] == 1  # waiting on a guard is not a deadlock
@@ -101,8 +123,17 @@ def test_guard_waits_for_knowledge(port):
 
 
 def test_guards_read_the_social_state_through_functions(port):
-    n = net([{"name": "go", "inputs": ["a"], "outputs": ["done"],
-              "guard": "present(target) and distance(target) < 2.5"}], arguments={"target": None})
+    n = net(
+        [
+            {
+                "name": "go",
+                "inputs": ["a"],
+                "outputs": ["done"],
+                "guard": "present(target) and distance(target) < 2.5",
+            }
+        ],
+        arguments={"target": None},
+    )
     run = PlanRun(n, {"target": "p1"}, 0.0, port)
     run.step(0.0)
     assert run.state == RUNNING
@@ -115,10 +146,19 @@ def test_guards_read_the_social_state_through_functions(port):
 
 
 def test_set_writes_knowledge_and_emit_sends_outputs(port):
-    n = net([{"name": "count", "inputs": ["a"], "outputs": ["done"],
-              "set": {"count": "${count + 1}", "who": "person ${target}"},
-              "emit": {"greeted": "${target}"}}],
-            knowledge={"count": 1, "who": ""}, arguments={"target": None})
+    n = net(
+        [
+            {
+                "name": "count",
+                "inputs": ["a"],
+                "outputs": ["done"],
+                "set": {"count": "${count + 1}", "who": "person ${target}"},
+                "emit": {"greeted": "${target}"},
+            }
+        ],
+        knowledge={"count": 1, "who": ""},
+        arguments={"target": None},
+    )
     run = PlanRun(n, {"target": "p7"}, 0.0, port)
     run.step(0.0)
     assert run.kb["count"] == 2 and run.kb["who"] == "person p7"
@@ -136,8 +176,10 @@ def test_after_s_delays_enabling(port):
 
 
 def test_after_s_as_expression(port):
-    n = net([{"name": "later", "inputs": ["a"], "outputs": ["done"], "after_s": "${wait * 2}"}],
-            knowledge={"wait": 1.5})
+    n = net(
+        [{"name": "later", "inputs": ["a"], "outputs": ["done"], "after_s": "${wait * 2}"}],
+        knowledge={"wait": 1.5},
+    )
     run = PlanRun(n, {}, 0.0, port)
     run.step(2.9)
     assert run.state == RUNNING
@@ -146,8 +188,18 @@ def test_after_s_as_expression(port):
 
 
 def test_events_fire_waiting_transitions_and_unused_events_are_dropped(port):
-    n = net([{"name": "on_hello", "event": "hello", "inputs": ["a"], "outputs": ["done"],
-              "guard": "event.person == 'p2'", "explain": "hello from ${event.person}"}])
+    n = net(
+        [
+            {
+                "name": "on_hello",
+                "event": "hello",
+                "inputs": ["a"],
+                "outputs": ["done"],
+                "guard": "event.person == 'p2'",
+                "explain": "hello from ${event.person}",
+            }
+        ]
+    )
     run = PlanRun(n, {}, 0.0, port)
     run.post_event(Event("bye", {"person": "p2"}))
     run.post_event(Event("hello", {"person": "p1"}))
@@ -183,11 +235,25 @@ def test_one_event_fires_every_enabled_transition_once(port):
 
 @pytest.mark.parametrize(
     "outcome, place",
-    [("succeeded", "b"), ("failed", "c"), ("timed_out", "d"), ("preempted", "c"), ("unavailable", "c")],
+    [
+        ("succeeded", "b"),
+        ("failed", "c"),
+        ("timed_out", "d"),
+        ("preempted", "c"),
+        ("unavailable", "c"),
+    ],
 )
 def test_action_outcomes_are_routed_to_their_places(port, outcome, place):
-    n = net([{"name": "act", "inputs": ["a"], "action": say(),
-              "outcomes": {"succeeded": "b", "failed": "c", "timed_out": "d"}}])
+    n = net(
+        [
+            {
+                "name": "act",
+                "inputs": ["a"],
+                "action": say(),
+                "outcomes": {"succeeded": "b", "failed": "c", "timed_out": "d"},
+            }
+        ]
+    )
     run = PlanRun(n, {}, 0.0, port)
     run.step(0.0)
     (request,) = port.started
@@ -201,22 +267,47 @@ def test_action_outcomes_are_routed_to_their_places(port, outcome, place):
 
 
 def test_failure_message_names_the_action_and_its_reason(port):
-    n = net([{"name": "approach", "inputs": ["a"], "action": {"kind": "navigate", "target_id": "p1"},
-              "outcomes": {"succeeded": "done", "failed": "failed"}}])
+    n = net(
+        [
+            {
+                "name": "approach",
+                "inputs": ["a"],
+                "action": {"kind": "navigate", "target_id": "p1"},
+                "outcomes": {"succeeded": "done", "failed": "failed"},
+            }
+        ]
+    )
     run = PlanRun(n, {}, 0.0, port)
     run.step(0.0)
-    run.deliver(port.started[0].request_id, ActionOutcome("unavailable", "no server /behaviour/navigate"))
+    run.deliver(
+        port.started[0].request_id, ActionOutcome("unavailable", "no server /behaviour/navigate")
+    )
     run.step(1.0)
     assert run.state == FAILED
-    assert run.message == "navigate of transition 'approach' unavailable: no server /behaviour/navigate"
+    assert (
+        run.message
+        == "navigate of transition 'approach' unavailable: no server /behaviour/navigate"
+    )
 
 
 def test_templates_render_action_parameters_with_types(port):
-    n = net([{"name": "go", "inputs": ["a"], "outputs": ["b"],
-              "action": {"kind": "navigate", "target_id": "${target}", "pose": "${place('desk')}",
-                         "timeout": "${t}"},
-              "outcomes": {"succeeded": "done", "failed": "failed"}}],
-            arguments={"target": None, "t": 5})
+    n = net(
+        [
+            {
+                "name": "go",
+                "inputs": ["a"],
+                "outputs": ["b"],
+                "action": {
+                    "kind": "navigate",
+                    "target_id": "${target}",
+                    "pose": "${place('desk')}",
+                    "timeout": "${t}",
+                },
+                "outcomes": {"succeeded": "done", "failed": "failed"},
+            }
+        ],
+        arguments={"target": None, "t": 5},
+    )
     run = PlanRun(n, {"target": "p3"}, 0.0, port, facts={"places": {"desk": [1.0, 2.0, 0.5]}})
     run.step(0.0)
     assert port.started[0].params == {"target_id": "p3", "pose": [1.0, 2.0, 0.5], "timeout": 5}
@@ -226,9 +317,18 @@ def test_cancel_preempts_a_running_action(port):
     n = net(
         [
             {"name": "fork", "inputs": ["a"], "outputs": ["b", "c"]},
-            {"name": "track", "inputs": ["b"], "action": {"kind": "look_at", "target_id": "p1"},
-             "outcomes": {"succeeded": "failed", "failed": "failed", "preempted": []}},
-            {"name": "talk", "inputs": ["c"], "action": say(), "outcomes": {"succeeded": "d", "failed": "failed"}},
+            {
+                "name": "track",
+                "inputs": ["b"],
+                "action": {"kind": "look_at", "target_id": "p1"},
+                "outcomes": {"succeeded": "failed", "failed": "failed", "preempted": []},
+            },
+            {
+                "name": "talk",
+                "inputs": ["c"],
+                "action": say(),
+                "outcomes": {"succeeded": "d", "failed": "failed"},
+            },
             {"name": "stop_tracking", "inputs": ["d"], "outputs": ["done"], "cancel": ["track"]},
         ]
     )
@@ -245,8 +345,19 @@ def test_terminal_place_cancels_the_other_running_actions(port):
     n = net(
         [
             {"name": "fork", "inputs": ["a"], "outputs": ["b", "c"]},
-            {"name": "slow", "inputs": ["b"], "action": say("slow"), "outcomes": {"succeeded": "d", "failed": "d"}},
-            {"name": "quit", "event": "abort", "inputs": ["c"], "outputs": ["failed"], "explain": "aborted"},
+            {
+                "name": "slow",
+                "inputs": ["b"],
+                "action": say("slow"),
+                "outcomes": {"succeeded": "d", "failed": "d"},
+            },
+            {
+                "name": "quit",
+                "event": "abort",
+                "inputs": ["c"],
+                "outputs": ["failed"],
+                "explain": "aborted",
+            },
         ]
     )
     run = PlanRun(n, {}, 0.0, port)
@@ -259,7 +370,16 @@ def test_terminal_place_cancels_the_other_running_actions(port):
 
 
 def test_stop_cancels_actions(port):
-    n = net([{"name": "act", "inputs": ["a"], "action": say(), "outcomes": {"succeeded": "done", "failed": "failed"}}])
+    n = net(
+        [
+            {
+                "name": "act",
+                "inputs": ["a"],
+                "action": say(),
+                "outcomes": {"succeeded": "done", "failed": "failed"},
+            }
+        ]
+    )
     run = PlanRun(n, {}, 0.0, port)
     run.step(0.0)
     run.stop(1.0, "operator")
@@ -277,8 +397,10 @@ def test_livelock_is_detected(port):
 
 
 def test_guard_that_cannot_be_evaluated_fails_the_plan_with_its_name(port):
-    n = net([{"name": "cmp", "inputs": ["a"], "outputs": ["done"], "guard": "count < 'x'"}],
-            knowledge={"count": 1})
+    n = net(
+        [{"name": "cmp", "inputs": ["a"], "outputs": ["done"], "guard": "count < 'x'"}],
+        knowledge={"count": 1},
+    )
     run = PlanRun(n, {}, 0.0, port)
     run.step(0.0)
     assert run.state == FAILED
@@ -286,7 +408,10 @@ def test_guard_that_cannot_be_evaluated_fails_the_plan_with_its_name(port):
 
 
 def test_arguments_are_checked(port):
-    n = net([{"name": "go", "inputs": ["a"], "outputs": ["done"]}], arguments={"target": None, "speed": 1.0})
+    n = net(
+        [{"name": "go", "inputs": ["a"], "outputs": ["done"]}],
+        arguments={"target": None, "speed": 1.0},
+    )
     with pytest.raises(PlanError, match=r"missing argument\(s\) \['target'\]"):
         PlanRun(n, {}, 0.0, port)
     with pytest.raises(PlanError, match=r"unknown argument\(s\) \['targte'\]"):
@@ -296,7 +421,10 @@ def test_arguments_are_checked(port):
 
 
 def test_runs_of_one_net_are_independent(port):
-    n = net([{"name": "go", "inputs": ["a"], "outputs": ["done"], "guard": "ready"}], knowledge={"ready": False})
+    n = net(
+        [{"name": "go", "inputs": ["a"], "outputs": ["done"], "guard": "ready"}],
+        knowledge={"ready": False},
+    )
     one, two = PlanRun(n, {}, 0.0, port), PlanRun(n, {}, 0.0, port)
     one.update_knowledge({"ready": True})
     one.step(0.0)

@@ -5,7 +5,6 @@ from __future__ import annotations
 import threading
 
 import pytest
-
 from interaction_manager.actions import ActionOutcome
 from interaction_manager.executor import Event
 from interaction_manager.manager import PlanManager
@@ -15,16 +14,32 @@ from interaction_manager.testing import StubBehaviours
 
 def plan(name, transitions, places=("a", "b", "done", "failed"), **extra):
     return net_from_dict(
-        {"name": name, "places": list(places), "initial_marking": {"a": 1},
-         "terminal": {"done": "succeeded", "failed": "failed"}, "transitions": transitions, **extra},
+        {
+            "name": name,
+            "places": list(places),
+            "initial_marking": {"a": 1},
+            "terminal": {"done": "succeeded", "failed": "failed"},
+            "transitions": transitions,
+            **extra,
+        },
         f"{name}.yaml",
     )
 
 
-SAY = {"name": "talk", "inputs": ["a"], "action": {"kind": "say", "text": "hi"},
-       "outcomes": {"succeeded": "done", "failed": "failed"}}
-PARENT = [{"name": "child", "inputs": ["a"], "action": {"kind": "start_plan", "plan": "talker", "wait": True},
-           "outcomes": {"succeeded": "done", "failed": "failed", "preempted": "b"}}]
+SAY = {
+    "name": "talk",
+    "inputs": ["a"],
+    "action": {"kind": "say", "text": "hi"},
+    "outcomes": {"succeeded": "done", "failed": "failed"},
+}
+PARENT = [
+    {
+        "name": "child",
+        "inputs": ["a"],
+        "action": {"kind": "start_plan", "plan": "talker", "wait": True},
+        "outcomes": {"succeeded": "done", "failed": "failed", "preempted": "b"},
+    }
+]
 
 
 def test_start_stop_and_errors():
@@ -83,7 +98,10 @@ def test_start_plan_waits_for_the_child_and_routes_its_outcome():
     assert m.view("talker").state == "failed"
     parent = m.view("parent")
     assert parent.state == "failed"
-    assert parent.message == "start_plan of transition 'child' failed: talker: say of transition 'talk' failed: mute"
+    assert (
+        parent.message
+        == "start_plan of transition 'child' failed: talker: say of transition 'talk' failed: mute"
+    )
 
 
 def test_stopping_the_parent_stops_the_child_and_its_actions():
@@ -97,19 +115,39 @@ def test_stopping_the_parent_stops_the_child_and_its_actions():
 
 
 def test_start_plan_with_bad_arguments_is_an_invalid_outcome():
-    bad = [{"name": "child", "inputs": ["a"], "action": {"kind": "start_plan", "plan": "talker", "args": {"x": 1}},
-            "outcomes": {"succeeded": "done", "failed": "failed"}}]
-    m = PlanManager({"talker": plan("talker", [SAY]), "parent": plan("parent", bad)}, StubBehaviours())
+    bad = [
+        {
+            "name": "child",
+            "inputs": ["a"],
+            "action": {"kind": "start_plan", "plan": "talker", "args": {"x": 1}},
+            "outcomes": {"succeeded": "done", "failed": "failed"},
+        }
+    ]
+    m = PlanManager(
+        {"talker": plan("talker", [SAY]), "parent": plan("parent", bad)}, StubBehaviours()
+    )
     m.start("parent", now=0.0)
     m.step(0.0)
-    assert m.view("parent").message.startswith("start_plan of transition 'child' invalid: plan talker: unknown argument")
+    assert m.view("parent").message.startswith(
+        "start_plan of transition 'child' invalid: plan talker: unknown argument"
+    )
 
 
 def test_wait_action_and_stop_plan():
-    waiting = [{"name": "pause", "inputs": ["a"], "action": {"kind": "wait", "duration_s": 2.0},
-                "outcomes": {"succeeded": "b", "failed": "failed"}},
-               {"name": "halt", "inputs": ["b"], "action": {"kind": "stop_plan", "plan": "talker"},
-                "outcomes": {"succeeded": "done", "failed": "failed"}}]
+    waiting = [
+        {
+            "name": "pause",
+            "inputs": ["a"],
+            "action": {"kind": "wait", "duration_s": 2.0},
+            "outcomes": {"succeeded": "b", "failed": "failed"},
+        },
+        {
+            "name": "halt",
+            "inputs": ["b"],
+            "action": {"kind": "stop_plan", "plan": "talker"},
+            "outcomes": {"succeeded": "done", "failed": "failed"},
+        },
+    ]
     stub = StubBehaviours()
     m = PlanManager({"talker": plan("talker", [SAY]), "waiter": plan("waiter", waiting)}, stub)
     m.start("talker", now=0.0)
@@ -123,9 +161,17 @@ def test_wait_action_and_stop_plan():
 
 
 def test_send_events_facts_and_outputs():
-    waits = [{"name": "on_go", "event": "go", "inputs": ["a"], "outputs": ["b"], "guard": "event.n == n",
-              "emit": {"got": "${event.n}"}},
-             {"name": "end", "inputs": ["b"], "outputs": ["done"]}]
+    waits = [
+        {
+            "name": "on_go",
+            "event": "go",
+            "inputs": ["a"],
+            "outputs": ["b"],
+            "guard": "event.n == n",
+            "emit": {"got": "${event.n}"},
+        },
+        {"name": "end", "inputs": ["b"], "outputs": ["done"]},
+    ]
     m = PlanManager({"w": plan("w", waits, knowledge={"n": 0})}, StubBehaviours())
     with pytest.raises(PlanError, match="not running"):
         m.send("w", {"n": 1})
@@ -141,7 +187,14 @@ def test_send_events_facts_and_outputs():
 
 
 def test_shared_facts_reach_every_plan():
-    guarded = [{"name": "go", "inputs": ["a"], "outputs": ["done"], "guard": "present('p1') and plan_running('other')"}]
+    guarded = [
+        {
+            "name": "go",
+            "inputs": ["a"],
+            "outputs": ["done"],
+            "guard": "present('p1') and plan_running('other')",
+        }
+    ]
     other = [{"name": "stay", "event": "never", "inputs": ["a"], "outputs": ["done"]}]
     m = PlanManager({"g": plan("g", guarded), "other": plan("other", other)}, StubBehaviours())
     m.start("g", now=0.0)
@@ -156,7 +209,11 @@ def test_shared_facts_reach_every_plan():
 def test_views_list_every_plan():
     m = PlanManager({"talker": plan("talker", [SAY])}, StubBehaviours(absent={"say"}))
     (view,) = m.views()
-    assert (view.name, view.state, view.missing_capabilities) == ("talker", "idle", ["capability say is not running"])
+    assert (view.name, view.state, view.missing_capabilities) == (
+        "talker",
+        "idle",
+        ["capability say is not running"],
+    )
     assert ActionOutcome("succeeded").outcome == "succeeded"
     with pytest.raises(ValueError, match="outcome 'great' is not one of"):
         ActionOutcome("great")

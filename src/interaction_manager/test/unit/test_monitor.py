@@ -13,11 +13,14 @@ import urllib.request
 from pathlib import Path
 
 import pytest
-
 from interaction_manager.monitor.config import MonitorConfig
 from interaction_manager.monitor.overrides import OverrideError, Overrides, parse_args
-from interaction_manager.monitor.planner import (ExplanationLog, conversation_view,
-                                                 parse_argument_spec, planner_view)
+from interaction_manager.monitor.planner import (
+    ExplanationLog,
+    conversation_view,
+    parse_argument_spec,
+    planner_view,
+)
 from interaction_manager.monitor.server import MonitorServer, token_ok
 from interaction_manager.monitor.state import MonitorState
 from interaction_manager.monitor.views import map_view, scene_view
@@ -28,12 +31,24 @@ TOKEN = "secret-token-123"
 PLANNER = {
     "connected": True,
     "available": [
-        {"name": "approach_and_greet", "description": "greet",
-         "arguments": {"target": None, "timeout_s": 60.0}},
+        {
+            "name": "approach_and_greet",
+            "description": "greet",
+            "arguments": {"target": None, "timeout_s": 60.0},
+        },
         {"name": "idle", "description": "alive", "arguments": {}},
     ],
-    "running": [{"name": "idle", "state": "running", "args": {}, "marking": {"wait": 1},
-                 "places": ["wait", "done"], "explanation": "", "tasks": []}],
+    "running": [
+        {
+            "name": "idle",
+            "state": "running",
+            "args": {},
+            "marking": {"wait": 1},
+            "places": ["wait", "done"],
+            "explanation": "",
+            "tasks": [],
+        }
+    ],
     "explanations": [],
 }
 
@@ -48,14 +63,17 @@ def test_config_defaults_bind_loopback() -> None:
     assert cfg.host == "127.0.0.1" and cfg.loopback
 
 
-@pytest.mark.parametrize(("params", "match"), [
-    ({"port": 70000}, r"port=70000"),
-    ({"host": "example.org"}, r"host='example.org'"),
-    ({"token": "short"}, r"token='short'.*at least 8"),
-    ({"scene_rate_hz": 0}, r"scene_rate_hz=0"),
-    ({"max_explanations": 0}, r"max_explanations=0"),
-    ({"prot": 1}, r"unknown parameters \['prot'\]"),
-])
+@pytest.mark.parametrize(
+    ("params", "match"),
+    [
+        ({"port": 70000}, r"port=70000"),
+        ({"host": "example.org"}, r"host='example.org'"),
+        ({"token": "short"}, r"token='short'.*at least 8"),
+        ({"scene_rate_hz": 0}, r"scene_rate_hz=0"),
+        ({"max_explanations": 0}, r"max_explanations=0"),
+        ({"prot": 1}, r"unknown parameters \['prot'\]"),
+    ],
+)
 def test_config_rejects_bad_values(params: dict, match: str) -> None:
     with pytest.raises(ValueError, match=match):
         MonitorConfig.from_params(params)
@@ -112,11 +130,28 @@ def test_map_view_rejects_wrong_size() -> None:
 
 
 def test_scene_view_people_groups_and_bad_poses() -> None:
-    people = [person("p2", 1.0, 2.0, posture=Posture.SITTING, engagement=Engagement.ENGAGED,
-                     speaking=True, group_id="g1"),
-              person("p1", 1.23456, -0.5), TrackedPerson(id="p3", x=math.nan, y=0.0, yaw=0.0)]
-    v = scene_view((0.5, 0.25, 1.0), 0.3, (2.0, 1.0, 1.2), people, {"g1": ["p2", "p4"]},
-                   goal=(3.0, 1.0, 0.0), path=[(0.5, 0.25), (3.0, 1.0), (math.inf, 0.0)])
+    people = [
+        person(
+            "p2",
+            1.0,
+            2.0,
+            posture=Posture.SITTING,
+            engagement=Engagement.ENGAGED,
+            speaking=True,
+            group_id="g1",
+        ),
+        person("p1", 1.23456, -0.5),
+        TrackedPerson(id="p3", x=math.nan, y=0.0, yaw=0.0),
+    ]
+    v = scene_view(
+        (0.5, 0.25, 1.0),
+        0.3,
+        (2.0, 1.0, 1.2),
+        people,
+        {"g1": ["p2", "p4"]},
+        goal=(3.0, 1.0, 0.0),
+        path=[(0.5, 0.25), (3.0, 1.0), (math.inf, 0.0)],
+    )
     assert [p["id"] for p in v["people"]] == ["p1", "p2"]
     assert v["people"][0]["x"] == 1.235
     assert v["people"][1]["posture"] == "sitting" and v["people"][1]["group"] == "g1"
@@ -148,9 +183,15 @@ def make_overrides() -> tuple[MonitorState, Overrides, list]:
 
 def test_parse_args_forms() -> None:
     assert parse_args("target=p1 timeout_s=30") == {"target": "p1", "timeout_s": "30"}
-    assert parse_args({"target": "p1", "n": 2, "ok": True}) == {"target": "p1", "n": "2", "ok": "true"}
-    assert parse_args("greeting='Hello, I am ARI' target=p1") == {"greeting": "Hello, I am ARI",
-                                                                   "target": "p1"}
+    assert parse_args({"target": "p1", "n": 2, "ok": True}) == {
+        "target": "p1",
+        "n": "2",
+        "ok": "true",
+    }
+    assert parse_args("greeting='Hello, I am ARI' target=p1") == {
+        "greeting": "Hello, I am ARI",
+        "target": "p1",
+    }
     with pytest.raises(OverrideError, match="No closing quotation"):
         parse_args("greeting='Hello")
     with pytest.raises(OverrideError, match="'target' is not of the form key=value"):
@@ -169,19 +210,36 @@ def test_start_plan_ok() -> None:
     assert state.get("overrides")[0]["ok"] is True
 
 
-@pytest.mark.parametrize(("name", "args", "status", "match"), [
-    ("start_plan", {"plan": "dance"}, 400, r"unknown plan 'dance'; available: approach_and_greet, idle"),
-    ("start_plan", {"plan": "approach_and_greet"}, 400, r"missing required argument\(s\) target"),
-    ("start_plan", {"plan": "approach_and_greet", "args": "target=p1 speed=2"}, 400,
-     r"unknown argument\(s\) speed; its arguments: target, timeout_s"),
-    ("start_plan", {"plan": "idle"}, 409, r"'idle' is already running"),
-    ("start_plan", {}, 400, r"missing 'plan'"),
-    ("start_plan", ["idle"], 400, r"must be a JSON object"),
-    ("stop_plan", {"plan": "approach_and_greet"}, 409, r"not running \(running: idle\)"),
-    ("start_interaction", {"person": "p9"}, 400, r"'p9' is not tracked now \(tracked: p1\)"),
-    ("start_conversation", {"person": 3}, 400, r"missing 'person'"),
-    ("launch_rocket", {}, 404, r"unknown override 'launch_rocket'"),
-])
+@pytest.mark.parametrize(
+    ("name", "args", "status", "match"),
+    [
+        (
+            "start_plan",
+            {"plan": "dance"},
+            400,
+            r"unknown plan 'dance'; available: approach_and_greet, idle",
+        ),
+        (
+            "start_plan",
+            {"plan": "approach_and_greet"},
+            400,
+            r"missing required argument\(s\) target",
+        ),
+        (
+            "start_plan",
+            {"plan": "approach_and_greet", "args": "target=p1 speed=2"},
+            400,
+            r"unknown argument\(s\) speed; its arguments: target, timeout_s",
+        ),
+        ("start_plan", {"plan": "idle"}, 409, r"'idle' is already running"),
+        ("start_plan", {}, 400, r"missing 'plan'"),
+        ("start_plan", ["idle"], 400, r"must be a JSON object"),
+        ("stop_plan", {"plan": "approach_and_greet"}, 409, r"not running \(running: idle\)"),
+        ("start_interaction", {"person": "p9"}, 400, r"'p9' is not tracked now \(tracked: p1\)"),
+        ("start_conversation", {"person": 3}, 400, r"missing 'person'"),
+        ("launch_rocket", {}, 404, r"unknown override 'launch_rocket'"),
+    ],
+)
 def test_bad_overrides_change_nothing(name: str, args, status: int, match: str) -> None:
     state, ov, calls = make_overrides()
     before = (state.get("planner"), state.get("scene"))
@@ -228,8 +286,12 @@ def get(server: MonitorServer, path: str) -> tuple[int, dict, bytes]:
 
 def post(server: MonitorServer, name: str, body, token: str | None = TOKEN) -> tuple[int, dict]:
     data = body if isinstance(body, bytes) else json.dumps(body).encode()
-    req = urllib.request.Request(server.url + f"api/override/{name}", data=data, method="POST",
-                                 headers={"Content-Type": "application/json"})
+    req = urllib.request.Request(
+        server.url + f"api/override/{name}",
+        data=data,
+        method="POST",
+        headers={"Content-Type": "application/json"},
+    )
     if token is not None:
         req.add_header("X-Monitor-Token", token)
     try:
@@ -242,7 +304,11 @@ def post(server: MonitorServer, name: str, body, token: str | None = TOKEN) -> t
 def test_server_page_and_static_files(served) -> None:
     server, _, _ = served
     status, headers, body = get(server, "/")
-    assert status == 200 and b"SPRING monitor" in body and headers["Content-Type"].startswith("text/html")
+    assert (
+        status == 200
+        and b"SPRING monitor" in body
+        and headers["Content-Type"].startswith("text/html")
+    )
     assert "script-src" not in headers["Content-Security-Policy"]  # default-src 'self' covers it
     assert "default-src 'self'" in headers["Content-Security-Policy"]
     status, headers, body = get(server, "/static/monitor.js")
@@ -338,58 +404,100 @@ def test_server_stop_ends_streams_and_frees_port(served) -> None:
 
 # ---- planner and conversation views --------------------------------------------------------
 def status(name: str, state: str = "idle", **kw) -> dict:
-    base = {"name": name, "description": f"{name} plan", "state": state, "message": "",
-            "explanation": "", "arguments": [], "marked_places": [], "tokens": [], "tasks": [],
-            "missing_capabilities": [], "started": 0.0}
+    base = {
+        "name": name,
+        "description": f"{name} plan",
+        "state": state,
+        "message": "",
+        "explanation": "",
+        "arguments": [],
+        "marked_places": [],
+        "tokens": [],
+        "tasks": [],
+        "missing_capabilities": [],
+        "started": 0.0,
+    }
     return base | kw
 
 
 def test_parse_argument_spec() -> None:
     assert parse_argument_spec("") == {}
-    assert parse_argument_spec("target (required), greeting=Hello! How are you?, timeout_s=60.0") \
-        == {"target": None, "greeting": "Hello! How are you?", "timeout_s": "60.0"}
+    assert parse_argument_spec(
+        "target (required), greeting=Hello! How are you?, timeout_s=60.0"
+    ) == {"target": None, "greeting": "Hello! How are you?", "timeout_s": "60.0"}
     assert parse_argument_spec("place=reception_desk") == {"place": "reception_desk"}
 
 
 def test_planner_view_available_and_running() -> None:
     statuses = [
         status("idle"),
-        status("approach_and_greet", "running", arguments=["target=p1"],
-               marked_places=["near", "look_done"], tokens=[1, 2], explanation="waving",
-               tasks=[{"plan": "approach_and_greet", "request_id": "a/wave#1", "kind": "gesture",
-                       "target": "p1", "explanation": "waving at person p1"}], started=12.34567),
+        status(
+            "approach_and_greet",
+            "running",
+            arguments=["target=p1"],
+            marked_places=["near", "look_done"],
+            tokens=[1, 2],
+            explanation="waving",
+            tasks=[
+                {
+                    "plan": "approach_and_greet",
+                    "request_id": "a/wave#1",
+                    "kind": "gesture",
+                    "target": "p1",
+                    "explanation": "waving at person p1",
+                }
+            ],
+            started=12.34567,
+        ),
     ]
-    v = planner_view(statuses, {"idle": {}}, {"approach_and_greet": ["start", "near", "done"]},
-                     [], True)
+    v = planner_view(
+        statuses, {"idle": {}}, {"approach_and_greet": ["start", "near", "done"]}, [], True
+    )
     assert [p["name"] for p in v["available"]] == ["approach_and_greet", "idle"]
     assert v["available"][0]["arguments"] is None and v["available"][1]["arguments"] == {}
     (run,) = v["running"]
     assert run["args"] == {"target": "p1"} and run["marking"] == {"near": 1, "look_done": 2}
     assert run["places"] == ["start", "near", "done", "look_done"]
-    assert run["tasks"] == [{"kind": "gesture", "target": "p1", "explanation": "waving at person p1"}]
+    assert run["tasks"] == [
+        {"kind": "gesture", "target": "p1", "explanation": "waving at person p1"}
+    ]
     json.dumps(v)
 
 
 def test_explanation_log_newest_first_without_repeats() -> None:
     log = ExplanationLog(keep=3)
-    task = {"plan": "greet", "request_id": "greet/approach#1", "kind": "navigate",
-            "explanation": "approaching person p3: facing the robot within 2.5 m for 3 s"}
+    task = {
+        "plan": "greet",
+        "request_id": "greet/approach#1",
+        "kind": "navigate",
+        "explanation": "approaching person p3: facing the robot within 2.5 m for 3 s",
+    }
     assert log.add(1.0, "greet: approaching person p3", [task])
     assert not log.add(2.0, "greet: approaching person p3", [task])  # nothing new
     assert log.add(3.0, "greet: waving", [])
     assert [i["text"] for i in log.items] == [
-        "waving", "approaching person p3",
-        "navigate: approaching person p3: facing the robot within 2.5 m for 3 s"]
+        "waving",
+        "approaching person p3",
+        "navigate: approaching person p3: facing the robot within 2.5 m for 3 s",
+    ]
     assert log.items[0]["plan"] == "greet"
     log.add(4.0, "idle", [])
     assert len(log.items) == 3 and log.items[0] == {"time": 4.0, "plan": "", "text": "idle"}
 
 
 def test_conversation_view_active_newest_first() -> None:
-    convs = [{"id": "c1", "active": True, "participants": ["p2", "robot"],
-              "utterances": [{"stamp": 1.0, "speaker": "p2", "text": "<b>hi</b>", "intent": ""},
-                             {"stamp": 2.0, "speaker": "robot", "text": "Hello", "intent": ""}]},
-             {"id": "c0", "active": False, "participants": ["p1"], "utterances": []}]
+    convs = [
+        {
+            "id": "c1",
+            "active": True,
+            "participants": ["p2", "robot"],
+            "utterances": [
+                {"stamp": 1.0, "speaker": "p2", "text": "<b>hi</b>", "intent": ""},
+                {"stamp": 2.0, "speaker": "robot", "text": "Hello", "intent": ""},
+            ],
+        },
+        {"id": "c0", "active": False, "participants": ["p1"], "utterances": []},
+    ]
     (c,) = conversation_view(convs, keep=1)
     assert c["id"] == "c1" and c["participants"] == ["p2", "robot"]
     assert c["utterances"] == [{"time": 2.0, "speaker": "robot", "text": "Hello", "intent": ""}]

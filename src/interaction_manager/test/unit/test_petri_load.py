@@ -6,9 +6,13 @@ import copy
 
 import pytest
 import yaml
-
-from interaction_manager.petri import MAX_ARC_WEIGHT, PlanError, load_library, load_net, net_from_dict
-
+from interaction_manager.petri import (
+    MAX_ARC_WEIGHT,
+    PlanError,
+    load_library,
+    load_net,
+    net_from_dict,
+)
 from interaction_manager.testing import PLANS_DIR as PLANS
 
 GOOD = {
@@ -67,7 +71,10 @@ def test_shipped_plans_load():
 @pytest.mark.parametrize(
     "changes, message",
     [
-        ({"t_inputs": ["nowhere"]}, r"transition 'go'\.inputs: unknown place 'nowhere'; places: a, b"),
+        (
+            {"t_inputs": ["nowhere"]},
+            r"transition 'go'\.inputs: unknown place 'nowhere'; places: a, b",
+        ),
         ({"t_outputs": {"b": float("inf")}}, r"outputs\[b\]: weight inf is not an integer"),
         ({"t_inputs": {"a": MAX_ARC_WEIGHT + 1}}, r"inputs\[a\]: weight 11 is outside 1\.\.10"),
         ({"t_inputs": {"a": 0}}, r"weight 0 is outside"),
@@ -78,9 +85,15 @@ def test_shipped_plans_load():
         ({"initial_marking": {"zz": 1}}, r"initial_marking: unknown place 'zz'"),
         ({"t_action": {"kind": "dance"}}, r"unknown action 'dance'; known: navigate, look_at"),
         ({"t_action": {"kind": "say"}}, r"say needs parameter\(s\) \['text'\]"),
-        ({"t_action": {"kind": "say", "text": "hi", "volume": 3}}, r"unknown parameter\(s\) \['volume'\]"),
+        (
+            {"t_action": {"kind": "say", "text": "hi", "volume": 3}},
+            r"unknown parameter\(s\) \['volume'\]",
+        ),
         ({"t_outcomes": {"succeeded": "done"}}, r"missing route for 'failed'"),
-        ({"t_outcomes": {"succeeded": "done", "failed": "x"}}, r"outcomes\.failed: unknown place 'x'"),
+        (
+            {"t_outcomes": {"succeeded": "done", "failed": "x"}},
+            r"outcomes\.failed: unknown place 'x'",
+        ),
         ({"t_outcomes": {"succeeded": "done", "failed": [], "meh": []}}, r"unknown outcome 'meh'"),
         ({"t_outcomes": None}, r"an action needs outcomes"),
         ({"t_guard": "distance(targte) < 2"}, r"guard: unknown name 'targte'"),
@@ -96,7 +109,10 @@ def test_shipped_plans_load():
         ({"t_typo": 1}, r"unknown field\(s\) \['typo'\]"),
         ({"t_after_s": -1}, r"after_s: -1 is not a finite number"),
         ({"t_inputs": [], "t_event": None}, r"needs at least one input place"),
-        ({"terminal": {"done": "great"}}, r"terminal\[done\]: 'great' is not one of succeeded, failed"),
+        (
+            {"terminal": {"done": "great"}},
+            r"terminal\[done\]: 'great' is not one of succeeded, failed",
+        ),
         ({"terminal": None}, r"terminal: expected a mapping"),
         ({"places": ["a", "a"]}, r"duplicate place"),
         ({"name": "bad name"}, r"name: 'bad name' is not an identifier"),

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-
 from interaction_manager.executor import Event
 from interaction_manager.manager import PlanManager
 from interaction_manager.testing import StubBehaviours
@@ -70,7 +69,9 @@ def test_approach_ends_cleanly_when_the_person_leaves(library):
     w.m.post_event(Event("person_left", {"person": "p7"}))
     w.step()
     view = w.m.view("approach_and_greet")
-    assert view.state == "failed" and view.message == "reached lost: person p7 left; interaction ended"
+    assert (
+        view.state == "failed" and view.message == "reached lost: person p7 left; interaction ended"
+    )
     assert w.stub.cancelled == [w.stub.started[0].request_id]  # the navigation was cancelled
 
 
@@ -81,7 +82,10 @@ def test_approach_fails_when_navigation_is_missing(library):
     w.step()
     view = w.m.view("approach_and_greet")
     assert view.state == "failed"
-    assert "navigate of transition 'approach' unavailable: capability /behaviour/navigate" in view.message
+    assert (
+        "navigate of transition 'approach' unavailable: capability /behaviour/navigate"
+        in view.message
+    )
 
 
 def test_approach_of_an_absent_person_fails_at_once(library):
@@ -113,7 +117,11 @@ def test_guide_checks_that_the_person_follows(library):
     w.step()
     assert w.stub.started[0].params["text"] == "Please follow me to the reception desk."
     nav = w.stub.started[1]
-    assert (nav.kind, nav.params["mode"], nav.params["pose"]) == ("navigate", "guide", [2.5, 2.9, 1.57])
+    assert (nav.kind, nav.params["mode"], nav.params["pose"]) == (
+        "navigate",
+        "guide",
+        [2.5, 2.9, 1.57],
+    )
     w.people(p7=person(4.0))  # falls behind
     w.step()
     assert w.stub.started[-1].params["text"] == "Please follow me."
@@ -137,7 +145,10 @@ def test_guide_gives_up_when_the_person_does_not_follow(library):
     assert w.state("guide") == "running"
     w.step(1.0, n=2)
     view = w.m.view("guide")
-    assert view.state == "failed" and view.message == "reached failed: person p7 did not follow for 5.0 s"
+    assert (
+        view.state == "failed"
+        and view.message == "reached failed: person p7 did not follow for 5.0 s"
+    )
     assert len(w.stub.cancelled) == 1  # the navigation was cancelled: the robot stops
 
 
@@ -146,7 +157,9 @@ def test_guide_to_an_unknown_place(library):
     w.people(p7=person())
     w.m.start("guide", {"person": "p7", "place": "moon"}, now=0.0)
     w.step()
-    assert w.m.view("guide").message.startswith("reached failed: no place named 'moon' in the world")
+    assert w.m.view("guide").message.startswith(
+        "reached failed: no place named 'moon' in the world"
+    )
 
 
 def test_idle_glances_and_makes_alive_gestures(library):
@@ -174,7 +187,10 @@ def test_warmup_supervises_the_interactions(library):
     w.m.post_event(Event("wants_to_interact", {"person": "p7", "reason": "facing"}))
     w.step()
     assert w.state("idle") == "stopped" and w.state("approach_and_greet") == "running"
-    assert w.m.view("warmup").explanation == "approaching person p7: facing the robot within 2.5 m for 2 s"
+    assert (
+        w.m.view("warmup").explanation
+        == "approaching person p7: facing the robot within 2.5 m for 2 s"
+    )
     w.m.post_event(Event("intent", {"intent": "call_robot", "speaker": "p2", "text": "come here"}))
     w.step()
     assert w.state("join_group") == "idle"  # waits for the approach to end
@@ -185,8 +201,17 @@ def test_warmup_supervises_the_interactions(library):
     w.stub.finish("navigate")  # the group's
     w.step()
     assert w.state("join_group") == "succeeded" and w.state("idle") == "running"
-    w.m.post_event(Event("intent", {"intent": "guide_request", "speaker": "p7", "text": "where is the "
-                                    "reception desk?", "place": "reception_desk"}))
+    w.m.post_event(
+        Event(
+            "intent",
+            {
+                "intent": "guide_request",
+                "speaker": "p7",
+                "text": "where is the reception desk?",
+                "place": "reception_desk",
+            },
+        )
+    )
     w.step()
     assert w.state("guide") == "running" and w.m.view("guide").args["place"] == "reception_desk"
     w.stub.finish("navigate")
@@ -198,7 +223,9 @@ def test_warmup_supervises_the_interactions(library):
     assert w.state("warmup") == "succeeded"
 
 
-@pytest.mark.parametrize("intent", [{"intent": "guide_request", "place": "moon"}, {"intent": "call_robot"}])
+@pytest.mark.parametrize(
+    "intent", [{"intent": "guide_request", "place": "moon"}, {"intent": "call_robot"}]
+)
 def test_warmup_ignores_requests_it_cannot_serve(library, intent):
     w = World(library)
     w.people(p9=person(2.0))  # p9 is in no group

@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 
 import pytest
-
 from interaction_manager.social import (
     Observation,
     SocialParams,
@@ -32,7 +31,9 @@ def run(analyzer, t0, t1, obs_fn, dt=0.1):
 
 def test_distance_facing_and_bearing():
     a = SocialStateAnalyzer()
-    s = a.update(0.0, (1.0, 1.0, math.pi / 2), [Observation("p1", 1.0, 3.0, -math.pi / 2, posture=2)])
+    s = a.update(
+        0.0, (1.0, 1.0, math.pi / 2), [Observation("p1", 1.0, 3.0, -math.pi / 2, posture=2)]
+    )
     f = s.people["p1"]
     assert f.distance == pytest.approx(2.0)
     assert f.gaze_angle == pytest.approx(0.0) and f.facing
@@ -102,18 +103,28 @@ def test_departure_is_debounced_and_bad_data_is_not_used():
 
 def test_groups_keep_present_members_only():
     a = SocialStateAnalyzer()
-    s = a.update(0.0, ROBOT, [facing_at("p2", 2.0, group="g1"), facing_at("p3", 2.5, 1.0, group="g1")],
-                 {"g1": ["p2", "p3", "p4"], "g2": ["p9"]})
+    s = a.update(
+        0.0,
+        ROBOT,
+        [facing_at("p2", 2.0, group="g1"), facing_at("p3", 2.5, 1.0, group="g1")],
+        {"g1": ["p2", "p3", "p4"], "g2": ["p9"]},
+    )
     assert s.groups == {"g1": ["p2", "p3"]}
     assert s.facts()["people"]["p2"]["group"] == "g1"
 
 
 def test_diff_events():
-    before = {"people": {"p1": {"wants_to_interact": False, "engagement": "engaging"}, "p2": {}},
-              "groups": {"g1": ["p2", "p3"]}}
-    after = {"people": {"p1": {"wants_to_interact": True, "reason": "r", "engagement": "engaged"},
-                        "p3": {"engagement": "unknown"}},
-             "groups": {"g2": ["p1", "p3"]}}
+    before = {
+        "people": {"p1": {"wants_to_interact": False, "engagement": "engaging"}, "p2": {}},
+        "groups": {"g1": ["p2", "p3"]},
+    }
+    after = {
+        "people": {
+            "p1": {"wants_to_interact": True, "reason": "r", "engagement": "engaged"},
+            "p3": {"engagement": "unknown"},
+        },
+        "groups": {"g2": ["p1", "p3"]},
+    }
     events = [(e.name, dict(e.data)) for e in diff_events(before, after)]
     assert events == [
         ("person_arrived", {"person": "p3"}),
@@ -125,11 +136,20 @@ def test_diff_events():
     ]
 
 
-@pytest.mark.parametrize("bad, message", [
-    ({"interact_distance_m": -1.0}, r"social_state.interact_distance_m: -1.0 must be a finite number > 0"),
-    ({"window_s": float("nan")}, r"window_s: nan"),
-    ({"engaging_threshold": 0.6}, r"engaging_threshold \(0.6\) must be below engaged_threshold"),
-])
+@pytest.mark.parametrize(
+    "bad, message",
+    [
+        (
+            {"interact_distance_m": -1.0},
+            r"social_state.interact_distance_m: -1.0 must be a finite number > 0",
+        ),
+        ({"window_s": float("nan")}, r"window_s: nan"),
+        (
+            {"engaging_threshold": 0.6},
+            r"engaging_threshold \(0.6\) must be below engaged_threshold",
+        ),
+    ],
+)
 def test_params_are_validated(bad, message):
     with pytest.raises(ValueError, match=message):
         SocialParams(**bad)

@@ -44,18 +44,31 @@ class MonitorConfig:
             ipaddress.ip_address(self.host)
         except ValueError:
             if self.host != "localhost":
-                raise bad("host", "must be an IP address (127.0.0.1, 0.0.0.0, ...) or localhost")
+                raise bad(
+                    "host", "must be an IP address (127.0.0.1, 0.0.0.0, ...) or localhost"
+                ) from None
         if not isinstance(self.port, int) or not 0 <= self.port <= 65535:
             raise bad("port", "must be an integer in [0, 65535]")
         if not isinstance(self.token, str) or (self.token and len(self.token) < 8):
             raise bad("token", "must be empty (a random one) or a string of at least 8 characters")
-        for name in ("scene_rate_hz", "push_period_s", "keepalive_s", "call_timeout_s",
-                     "stale_after_s", "manager_timeout_s"):
+        for name in (
+            "scene_rate_hz",
+            "push_period_s",
+            "keepalive_s",
+            "call_timeout_s",
+            "stale_after_s",
+            "manager_timeout_s",
+        ):
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
                 raise bad(name, "must be a finite number > 0")
-        for name in ("nav_goal_topic", "nav_path_topic", "interaction_plan", "conversation_plan",
-                     "person_argument"):
+        for name in (
+            "nav_goal_topic",
+            "nav_path_topic",
+            "interaction_plan",
+            "conversation_plan",
+            "person_argument",
+        ):
             if not isinstance(getattr(self, name), str) or not getattr(self, name):
                 raise bad(name, "must be a non-empty string")
         if not isinstance(self.plans_dir, str):

@@ -148,8 +148,10 @@ class Overrides:
             return {"plan": plan, "args": plan_args}
         unknown = sorted(set(plan_args) - set(declared))
         if unknown:
-            raise OverrideError(f"plan {plan}: unknown argument(s) {', '.join(unknown)}; "
-                                f"its arguments: {', '.join(sorted(declared)) or 'none'}")
+            raise OverrideError(
+                f"plan {plan}: unknown argument(s) {', '.join(unknown)}; "
+                f"its arguments: {', '.join(sorted(declared)) or 'none'}"
+            )
         missing = sorted(k for k, d in declared.items() if d is None and not plan_args.get(k))
         if missing:
             raise OverrideError(f"plan {plan}: missing required argument(s) {', '.join(missing)}")
@@ -160,8 +162,12 @@ class Overrides:
         ({"id", "time", "action", "args", "ok", "message", "status"})."""
         with self._lock:
             self._count += 1
-            entry: dict[str, Any] = {"id": self._count, "time": round(time.time(), 3),
-                                     "action": name, "args": args if isinstance(args, dict) else {}}
+            entry: dict[str, Any] = {
+                "id": self._count,
+                "time": round(time.time(), 3),
+                "action": name,
+                "args": args if isinstance(args, dict) else {},
+            }
             try:
                 clean = self.validate(name, args)
                 entry["args"] = clean
@@ -175,6 +181,5 @@ class Overrides:
             except Exception as err:  # a failing handler must not kill the server
                 entry.update(ok=False, status=502, message=f"{name} failed: {err}")
             if name in self.NAMES:
-                self._state.update("overrides",
-                                   lambda log: push_newest(log, entry, self._max_log))
+                self._state.update("overrides", lambda log: push_newest(log, entry, self._max_log))
             return entry

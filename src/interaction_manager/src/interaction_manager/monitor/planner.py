@@ -13,7 +13,9 @@ from typing import Any
 
 from interaction_manager.monitor.views import push_newest
 
-_ARG_RE = re.compile(r"([A-Za-z_]\w*)(?: \(required\)|=(.*?))(?=, [A-Za-z_]\w*(?:=| \(required\))|$)")
+_ARG_RE = re.compile(
+    r"([A-Za-z_]\w*)(?: \(required\)|=(.*?))(?=, [A-Za-z_]\w*(?:=| \(required\))|$)"
+)
 
 
 def parse_argument_spec(text: str) -> dict[str, str | None]:
@@ -39,29 +41,50 @@ def plan_view(status: Mapping[str, Any], places: Sequence[str] = ()) -> dict[str
     """One running plan: its arguments, marking (place -> tokens), tasks and explanation;
     ``places`` (all of the net's places, in order) lets the page show the empty ones too."""
     marking = {p: int(n) for p, n in zip(status["marked_places"], status["tokens"], strict=False)}
-    return {"name": status["name"], "state": status["state"], "message": status["message"],
-            "explanation": status["explanation"], "args": parse_pairs(status["arguments"]),
-            "marking": marking,
-            "places": list(places) + [p for p in marking if p not in places],
-            "tasks": [{"kind": t["kind"], "target": t["target"], "explanation": t["explanation"]}
-                      for t in status["tasks"]],
-            "started": round(status["started"], 3)}
+    return {
+        "name": status["name"],
+        "state": status["state"],
+        "message": status["message"],
+        "explanation": status["explanation"],
+        "args": parse_pairs(status["arguments"]),
+        "marking": marking,
+        "places": list(places) + [p for p in marking if p not in places],
+        "tasks": [
+            {"kind": t["kind"], "target": t["target"], "explanation": t["explanation"]}
+            for t in status["tasks"]
+        ],
+        "started": round(status["started"], 3),
+    }
 
 
-def planner_view(statuses: Sequence[Mapping[str, Any]], specs: Mapping[str, Mapping[str, Any]],
-                 places: Mapping[str, Sequence[str]], explanations: list[dict[str, Any]],
-                 connected: bool) -> dict[str, Any]:
+def planner_view(
+    statuses: Sequence[Mapping[str, Any]],
+    specs: Mapping[str, Mapping[str, Any]],
+    places: Mapping[str, Sequence[str]],
+    explanations: list[dict[str, Any]],
+    connected: bool,
+) -> dict[str, Any]:
     """Available plans (every plan, with its arguments from ``specs``, None while unknown) and
     the running ones; ``explanations`` newest first."""
     available = []
     for s in sorted(statuses, key=lambda s: s["name"]):
         spec = specs.get(s["name"])
-        available.append({"name": s["name"], "description": s["description"],
-                          "arguments": None if spec is None else dict(spec), "state": s["state"],
-                          "missing_capabilities": list(s["missing_capabilities"])})
+        available.append(
+            {
+                "name": s["name"],
+                "description": s["description"],
+                "arguments": None if spec is None else dict(spec),
+                "state": s["state"],
+                "missing_capabilities": list(s["missing_capabilities"]),
+            }
+        )
     running = [plan_view(s, places.get(s["name"], ())) for s in statuses if s["state"] == "running"]
-    return {"connected": connected, "available": available,
-            "running": sorted(running, key=lambda p: p["name"]), "explanations": explanations}
+    return {
+        "connected": connected,
+        "available": available,
+        "running": sorted(running, key=lambda p: p["name"]),
+        "explanations": explanations,
+    }
 
 
 class ExplanationLog:
@@ -92,8 +115,9 @@ class ExplanationLog:
         return changed
 
     def _push(self, t: float, plan: str, text: str) -> None:
-        self.items = push_newest(self.items, {"time": round(t, 3), "plan": plan, "text": text},
-                                 self.keep)
+        self.items = push_newest(
+            self.items, {"time": round(t, 3), "plan": plan, "text": text}, self.keep
+        )
 
 
 def conversation_view(conversations: Sequence[Mapping[str, Any]], keep: int) -> list[dict]:
@@ -102,8 +126,16 @@ def conversation_view(conversations: Sequence[Mapping[str, Any]], keep: int) -> 
     for c in conversations:
         if not c["active"]:
             continue
-        utterances = [{"time": round(u["stamp"], 3), "speaker": u["speaker"], "text": u["text"],
-                       "intent": u["intent"]} for u in c["utterances"]][-keep:]
-        out.append({"id": c["id"], "participants": list(c["participants"]),
-                    "utterances": utterances[::-1]})
+        utterances = [
+            {
+                "time": round(u["stamp"], 3),
+                "speaker": u["speaker"],
+                "text": u["text"],
+                "intent": u["intent"],
+            }
+            for u in c["utterances"]
+        ][-keep:]
+        out.append(
+            {"id": c["id"], "participants": list(c["participants"]), "utterances": utterances[::-1]}
+        )
     return out

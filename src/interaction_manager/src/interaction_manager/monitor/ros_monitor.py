@@ -32,25 +32,39 @@ import rospkg
 import rospy
 import tf2_ros
 from geometry_msgs.msg import PoseStamped
-from nav_msgs.msg import OccupancyGrid, Path as PathMsg
-from spring_nvb_msgs.msg import (DialogueState, InteractionState, PlanStatusArray, RobotSpeech,
-                                 SocialState)
-from spring_nvb_msgs.srv import ListPlans, StartPlan, StopPlan
-
-from interaction_manager.monitor.config import MonitorConfig
-from interaction_manager.monitor.overrides import OverrideError, Overrides
-from interaction_manager.monitor.planner import (ExplanationLog, conversation_view,
-                                                 parse_argument_spec, planner_view)
-from interaction_manager.monitor.server import MonitorServer
-from interaction_manager.monitor.state import MonitorState
-from interaction_manager.monitor.views import map_view, push_newest, scene_view
-from interaction_manager.petri import load_library
+from nav_msgs.msg import OccupancyGrid
+from nav_msgs.msg import Path as PathMsg
 from spring_common.robot_model import RobotModel
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_frames
 
-_TF_ERRORS = (tf2_ros.LookupException, tf2_ros.ConnectivityException,
-              tf2_ros.ExtrapolationException, tf2_ros.InvalidArgumentException)
+from interaction_manager.monitor.config import MonitorConfig
+from interaction_manager.monitor.overrides import OverrideError, Overrides
+from interaction_manager.monitor.planner import (
+    ExplanationLog,
+    conversation_view,
+    parse_argument_spec,
+    planner_view,
+)
+from interaction_manager.monitor.server import MonitorServer
+from interaction_manager.monitor.state import MonitorState
+from interaction_manager.monitor.views import map_view, push_newest, scene_view
+from interaction_manager.petri import load_library
+from spring_nvb_msgs.msg import (
+    DialogueState,
+    InteractionState,
+    PlanStatusArray,
+    RobotSpeech,
+    SocialState,
+)
+from spring_nvb_msgs.srv import ListPlans, StartPlan, StopPlan
+
+_TF_ERRORS = (
+    tf2_ros.LookupException,
+    tf2_ros.ConnectivityException,
+    tf2_ros.ExtrapolationException,
+    tf2_ros.InvalidArgumentException,
+)
 
 
 def _yaw(q) -> float:  # noqa: ANN001 - geometry_msgs/Quaternion
@@ -62,16 +76,29 @@ def package_path() -> Path:
 
 
 def _status_dict(s) -> dict:  # noqa: ANN001 - spring_nvb_msgs/PlanStatus
-    return {"name": s.name, "description": s.description, "state": s.state,
-            "message": s.message, "explanation": s.explanation, "arguments": list(s.arguments),
-            "marked_places": list(s.marked_places), "tokens": list(s.tokens),
-            "tasks": [_task_dict(t) for t in s.tasks],
-            "missing_capabilities": list(s.missing_capabilities), "started": s.started.to_sec()}
+    return {
+        "name": s.name,
+        "description": s.description,
+        "state": s.state,
+        "message": s.message,
+        "explanation": s.explanation,
+        "arguments": list(s.arguments),
+        "marked_places": list(s.marked_places),
+        "tokens": list(s.tokens),
+        "tasks": [_task_dict(t) for t in s.tasks],
+        "missing_capabilities": list(s.missing_capabilities),
+        "started": s.started.to_sec(),
+    }
 
 
 def _task_dict(t) -> dict:  # noqa: ANN001 - spring_nvb_msgs/TaskState
-    return {"plan": t.plan, "request_id": t.request_id, "kind": t.kind, "target": t.target,
-            "explanation": t.explanation}
+    return {
+        "plan": t.plan,
+        "request_id": t.request_id,
+        "kind": t.kind,
+        "target": t.target,
+        "explanation": t.explanation,
+    }
 
 
 class MonitorNode:
@@ -86,10 +113,18 @@ class MonitorNode:
         self.overrides = Overrides(self.state, max_log=config.max_overrides)
         self.overrides.set_handler("start_plan", lambda a: self._start(a["plan"], a["args"]))
         self.overrides.set_handler("stop_plan", self._stop)
-        self.overrides.set_handler("start_interaction", lambda a: self._start(
-            config.interaction_plan, {config.person_argument: a["person"]}))
-        self.overrides.set_handler("start_conversation", lambda a: self._start(
-            config.conversation_plan, {config.person_argument: a["person"]}))
+        self.overrides.set_handler(
+            "start_interaction",
+            lambda a: self._start(config.interaction_plan, {config.person_argument: a["person"]}),
+        )
+        self.overrides.set_handler(
+            "start_conversation",
+            lambda a: self._start(config.conversation_plan, {config.person_argument: a["person"]}),
+        )
+        # bind first: a busy port fails before anything subscribes (OSError)
+        self.server = MonitorServer(
+            config, self.state, self.overrides, package_path() / "web", log=rospy.loginfo
+        )
         self._lock = threading.Lock()
         self._statuses: list[dict] = []
         self._statuses_at = -math.inf  # monotonic time of the last PlanStatusArray
@@ -110,18 +145,27 @@ class MonitorNode:
             rospy.Subscriber("/map", OccupancyGrid, self._on_map, queue_size=1),
             rospy.Subscriber(config.nav_goal_topic, PoseStamped, self._on_goal, queue_size=1),
             rospy.Subscriber(config.nav_path_topic, PathMsg, self._on_path, queue_size=1),
-            rospy.Subscriber("/interaction_manager/plans", PlanStatusArray, self._on_plans,
-                             queue_size=1),
-            rospy.Subscriber("/interaction_manager/interaction_state", InteractionState,
-                             self._on_interaction_state, queue_size=10),
-            rospy.Subscriber("/interaction_manager/social_state", SocialState, self._on_social,
-                             queue_size=1),
+            rospy.Subscriber(
+                "/interaction_manager/plans", PlanStatusArray, self._on_plans, queue_size=1
+            ),
+            rospy.Subscriber(
+                "/interaction_manager/interaction_state",
+                InteractionState,
+                self._on_interaction_state,
+                queue_size=10,
+            ),
+            rospy.Subscriber(
+                "/interaction_manager/social_state", SocialState, self._on_social, queue_size=1
+            ),
             rospy.Subscriber("/dialogue/state", DialogueState, self._on_dialogue, queue_size=1),
-            rospy.Subscriber("/interaction_manager/robot_speech", RobotSpeech,
-                             self._on_robot_speech, queue_size=10),
+            rospy.Subscriber(
+                "/interaction_manager/robot_speech",
+                RobotSpeech,
+                self._on_robot_speech,
+                queue_size=10,
+            ),
         ]
-        self.server = MonitorServer(config, self.state, self.overrides, package_path() / "web",
-                                    log=rospy.loginfo).start()
+        self.server.start()
         self._timer = rospy.Timer(rospy.Duration(1.0 / config.scene_rate_hz), self._on_scene_timer)
 
     @property
@@ -139,9 +183,13 @@ class MonitorNode:
     def _on_map(self, msg: OccupancyGrid) -> None:
         info = msg.info
         try:
-            view = map_view(info.width, info.height, info.resolution,
-                            (info.origin.position.x, info.origin.position.y,
-                             _yaw(info.origin.orientation)), msg.data)
+            view = map_view(
+                info.width,
+                info.height,
+                info.resolution,
+                (info.origin.position.x, info.origin.position.y, _yaw(info.origin.orientation)),
+                msg.data,
+            )
         except ValueError as err:
             rospy.logwarn_throttle(10.0, f"monitor: ignored a malformed /map: {err}")
             return
@@ -160,8 +208,10 @@ class MonitorNode:
 
     def _on_heard(self, person_id: str, text: str) -> None:
         item = {"time": round(time.time(), 3), "person": person_id, "text": text}
-        self.state.update("conversation", lambda c: {
-            **c, "heard": push_newest(c["heard"], item, self.config.max_utterances)})
+        self.state.update(
+            "conversation",
+            lambda c: {**c, "heard": push_newest(c["heard"], item, self.config.max_utterances)},
+        )
 
     # ---- planner and conversation ------------------------------------------------------------
     def _load_places(self) -> dict[str, list[str]]:
@@ -170,8 +220,10 @@ class MonitorNode:
         try:
             return {name: list(net.places) for name, net in load_library(folder).items()}
         except Exception as err:  # only the display of empty places is lost
-            rospy.logwarn(f"monitor: cannot read the plans in {folder} ({err}); "
-                          "running plans show their marked places only")
+            rospy.logwarn(
+                f"monitor: cannot read the plans in {folder} ({err}); "
+                "running plans show their marked places only"
+            )
             return {}
 
     def _on_plans(self, msg: PlanStatusArray) -> None:
@@ -182,16 +234,18 @@ class MonitorNode:
 
     def _on_interaction_state(self, msg: InteractionState) -> None:
         with self._lock:
-            changed = self._explanations.add(time.time(), msg.summary,
-                                             [_task_dict(t) for t in msg.tasks])
+            changed = self._explanations.add(
+                time.time(), msg.summary, [_task_dict(t) for t in msg.tasks]
+            )
         if changed:
             self._publish_planner()
 
     def _publish_planner(self) -> None:
         with self._lock:
             connected = time.monotonic() - self._statuses_at < self.config.manager_timeout_s
-            view = planner_view(self._statuses, self._specs, self._places,
-                                self._explanations.items, connected)
+            view = planner_view(
+                self._statuses, self._specs, self._places, self._explanations.items, connected
+            )
         self.state.set("planner", view)
 
     def _refresh_specs(self) -> None:
@@ -208,16 +262,18 @@ class MonitorNode:
             rospy.logwarn_throttle(30.0, f"monitor: list_plans failed: {err}")
             return
         with self._lock:
-            self._specs = {n: parse_argument_spec(a) for n, a in zip(r.names, r.arguments,
-                                                                     strict=False)}
+            self._specs = {
+                n: parse_argument_spec(a) for n, a in zip(r.names, r.arguments, strict=False)
+            }
         self._publish_planner()
 
     def _call(self, service: str, srv_type, *args):  # noqa: ANN001, ANN202
         try:
             rospy.wait_for_service(service, timeout=self.config.call_timeout_s)
         except rospy.ROSException as err:
-            raise OverrideError(f"{service} is not available (is the interaction manager "
-                                "running?)", 503) from err
+            raise OverrideError(
+                f"{service} is not available (is the interaction manager running?)", 503
+            ) from err
         try:
             r = rospy.ServiceProxy(service, srv_type)(*args)
         except rospy.ServiceException as err:
@@ -227,8 +283,12 @@ class MonitorNode:
         return r
 
     def _start(self, plan: str, args: dict[str, str]) -> str:
-        r = self._call("/interaction_manager/start_plan", StartPlan, plan,
-                       [f"{k}={v}" for k, v in args.items()])
+        r = self._call(
+            "/interaction_manager/start_plan",
+            StartPlan,
+            plan,
+            [f"{k}={v}" for k, v in args.items()],
+        )
         return r.message or f"plan {plan} started"
 
     def _stop(self, args: dict) -> str:
@@ -236,25 +296,49 @@ class MonitorNode:
         return r.message or f"plan {args['plan']} stopped"
 
     def _on_social(self, msg: SocialState) -> None:
-        social = {p.id: {"wants_to_interact": bool(p.wants_to_interact), "reason": p.reason,
-                         "distance": p.distance} for p in msg.persons}
+        social = {
+            p.id: {
+                "wants_to_interact": bool(p.wants_to_interact),
+                "reason": p.reason,
+                "distance": p.distance,
+            }
+            for p in msg.persons
+        }
         with self._lock:
             self._social = social
 
     def _on_dialogue(self, msg: DialogueState) -> None:
-        conversations = [{"id": c.id, "active": c.active, "participants": list(c.participants),
-                          "utterances": [{"stamp": u.stamp.to_sec(), "speaker": u.speaker,
-                                          "text": u.text, "intent": u.intent}
-                                         for u in c.utterances]} for c in msg.conversations]
+        conversations = [
+            {
+                "id": c.id,
+                "active": c.active,
+                "participants": list(c.participants),
+                "utterances": [
+                    {
+                        "stamp": u.stamp.to_sec(),
+                        "speaker": u.speaker,
+                        "text": u.text,
+                        "intent": u.intent,
+                    }
+                    for u in c.utterances
+                ],
+            }
+            for c in msg.conversations
+        ]
         view = conversation_view(conversations, self.config.max_utterances)
-        self.state.update("conversation", lambda c: {**c, "conversations": view,
-                                                     "connected": True})
+        self.state.update("conversation", lambda c: {**c, "conversations": view, "connected": True})
 
     def _on_robot_speech(self, msg: RobotSpeech) -> None:
         item = {"time": round(time.time(), 3), "text": msg.text, "to": msg.addressee}
-        self.state.update("conversation", lambda c: {
-            **c, "robot_utterances": push_newest(c["robot_utterances"], item,
-                                                 self.config.max_utterances)})
+        self.state.update(
+            "conversation",
+            lambda c: {
+                **c,
+                "robot_utterances": push_newest(
+                    c["robot_utterances"], item, self.config.max_utterances
+                ),
+            },
+        )
 
     # ---- scene -------------------------------------------------------------------------------
     def _lookup(self, child: str) -> tuple[object | None, str]:
@@ -290,9 +374,20 @@ class MonitorNode:
             gaze = (tf.translation.x, tf.translation.y, tf.translation.z)
         with self._lock:
             goal, path, social = self._goal, list(self._path), dict(self._social)
-        self.state.set("scene", scene_view(
-            robot, self._robot_radius(), gaze, self.people.persons().values(),
-            self.people.groups(), goal=goal, path=path, errors=errors, frame=self.frames.map,
-            social=social))
+        self.state.set(
+            "scene",
+            scene_view(
+                robot,
+                self._robot_radius(),
+                gaze,
+                self.people.persons().values(),
+                self.people.groups(),
+                goal=goal,
+                path=path,
+                errors=errors,
+                frame=self.frames.map,
+                social=social,
+            ),
+        )
         self._publish_planner()  # "connected" goes false when the manager stops publishing
         self._refresh_specs()

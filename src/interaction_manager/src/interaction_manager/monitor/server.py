@@ -29,7 +29,6 @@ import mimetypes
 import threading
 import time
 from collections.abc import Callable
-from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from typing import Any
@@ -41,7 +40,7 @@ from interaction_manager.monitor.state import SECTIONS, MonitorState
 _MAX_BODY = 64 * 1024
 _SECURITY_HEADERS = {
     "Content-Security-Policy": "default-src 'self'; img-src 'self' data:; object-src 'none'; "
-                               "base-uri 'none'; frame-ancestors 'none'",
+    "base-uri 'none'; frame-ancestors 'none'",
     "X-Content-Type-Options": "nosniff",
     "Cache-Control": "no-store",
     "Referrer-Policy": "no-referrer",
@@ -53,7 +52,7 @@ def token_ok(expected: str, headers: Any) -> bool:
     given = headers.get("X-Monitor-Token", "")
     auth = headers.get("Authorization", "")
     if not given and auth.startswith("Bearer "):
-        given = auth[len("Bearer "):]
+        given = auth[len("Bearer ") :]
     return bool(expected) and hmac.compare_digest(given.strip().encode(), expected.encode())
 
 
@@ -68,8 +67,14 @@ class MonitorServer:
         log: a callable(str) for one line per notable event (default: nothing).
     """
 
-    def __init__(self, config: MonitorConfig, state: MonitorState, overrides: Overrides,
-                 web_root: str | Path, log: Callable[[str], None] | None = None) -> None:
+    def __init__(
+        self,
+        config: MonitorConfig,
+        state: MonitorState,
+        overrides: Overrides,
+        web_root: str | Path,
+        log: Callable[[str], None] | None = None,
+    ) -> None:
         if not config.token:
             raise ValueError("MonitorServer: config.token is empty (make one first)")
         self.config = config
@@ -94,8 +99,12 @@ class MonitorServer:
         return f"http://{host}:{self.port}/"
 
     def start(self) -> MonitorServer:
-        self._thread = threading.Thread(target=self._httpd.serve_forever, name="monitor-http",
-                                        kwargs={"poll_interval": 0.2}, daemon=True)
+        self._thread = threading.Thread(
+            target=self._httpd.serve_forever,
+            name="monitor-http",
+            kwargs={"poll_interval": 0.2},
+            daemon=True,
+        )
         self._thread.start()
         return self
 
@@ -147,21 +156,24 @@ class MonitorServer:
         if path in ("/", "/index.html"):
             return self._static(h, "index.html")
         if path.startswith("/static/"):
-            return self._static(h, path[len("/static/"):])
+            return self._static(h, path[len("/static/") :])
         if path == "/api/events":
             return self._events(h)
         if path == "/api/state":
             return self._json(h, 200, self.state.snapshot())
         if path == "/api/health":
-            return self._json(h, 200, {"ok": True, "server_id": self.state.server_id,
-                                       "version": self.state.version})
+            return self._json(
+                h,
+                200,
+                {"ok": True, "server_id": self.state.server_id, "version": self.state.version},
+            )
         if path.startswith("/api/") and path[5:] in SECTIONS:
             return self._json(h, 200, self.state.get(path[5:]))
         self._error(h, 404, f"no such page or endpoint: {path}")
 
     def _static(self, h: BaseHTTPRequestHandler, name: str) -> None:
         target = (self.web_root / name).resolve()
-        if (target.parent != self.web_root or name.startswith(".") or not target.is_file()):
+        if target.parent != self.web_root or name.startswith(".") or not target.is_file():
             return self._error(h, 404, f"no such file: {name}")
         ctype = mimetypes.guess_type(target.name)[0] or "application/octet-stream"
         if ctype.startswith("text/") or ctype.endswith("javascript"):
@@ -181,16 +193,22 @@ class MonitorServer:
             return self._error(h, 413 if length > _MAX_BODY else 400, "bad Content-Length")
         body = h.rfile.read(length)
         if not token_ok(self.config.token, h.headers):
-            return self._error(h, 401, "overrides need the token (printed by the monitor at "
-                                       "start, or set by its ~token parameter)")
+            return self._error(
+                h,
+                401,
+                "overrides need the token (printed by the monitor at "
+                "start, or set by its ~token parameter)",
+            )
         try:
             args = json.loads(body.decode("utf-8")) if body.strip() else {}
         except (UnicodeDecodeError, json.JSONDecodeError) as err:
             return self._error(h, 400, f"the body is not JSON: {err}")
-        name = path[len("/api/override/"):]
+        name = path[len("/api/override/") :]
         outcome = self.overrides.execute(name, args)
-        self.log(f"monitor: override {name} {outcome['args']}: "
-                 f"{'ok' if outcome['ok'] else 'refused'}: {outcome['message']}")
+        self.log(
+            f"monitor: override {name} {outcome['args']}: "
+            f"{'ok' if outcome['ok'] else 'refused'}: {outcome['message']}"
+        )
         self._json(h, outcome["status"], outcome)
 
     def _events(self, h: BaseHTTPRequestHandler) -> None:
@@ -218,8 +236,14 @@ class MonitorServer:
                 if self._stopping.is_set():
                     break
                 if changed:
-                    send("update", {"version": version, "server_id": self.state.server_id,
-                                    "sections": changed})
+                    send(
+                        "update",
+                        {
+                            "version": version,
+                            "server_id": self.state.server_id,
+                            "sections": changed,
+                        },
+                    )
                     sent = version
                     time.sleep(period)  # throttle: later changes are sent together
                 else:

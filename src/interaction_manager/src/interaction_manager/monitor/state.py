@@ -25,11 +25,18 @@ from typing import Any
 #: The sections the page knows, with their value before anything arrived.
 SECTIONS: dict[str, Any] = {
     "map": None,  # views.map_view(...) or None before /map arrived
-    "scene": {"frame": "map", "robot": None, "gaze": None, "people": [],
-              "groups": [], "goal": None, "path": [], "errors": []},
+    "scene": {
+        "frame": "map",
+        "robot": None,
+        "gaze": None,
+        "people": [],
+        "groups": [],
+        "goal": None,
+        "path": [],
+        "errors": [],
+    },
     "planner": {"available": [], "running": [], "explanations": [], "connected": False},
-    "conversation": {"conversations": [], "robot_utterances": [], "heard": [],
-                     "connected": False},
+    "conversation": {"conversations": [], "robot_utterances": [], "heard": [], "connected": False},
     "overrides": [],  # newest first: {"id", "time", "action", "args", "ok", "message"}
 }
 
@@ -84,8 +91,11 @@ class MonitorState:
     def snapshot(self) -> dict[str, Any]:
         """Every section, with the version and the server id."""
         with self._cond:
-            return {"version": self._version, "server_id": self.server_id,
-                    "sections": copy.deepcopy(self._values)}
+            return {
+                "version": self._version,
+                "server_id": self.server_id,
+                "sections": copy.deepcopy(self._values),
+            }
 
     def wait_changes(self, since: int, timeout_s: float) -> tuple[int, dict[str, Any]]:
         """Sections changed after version ``since``; waits up to ``timeout_s`` for one.
@@ -99,8 +109,9 @@ class MonitorState:
                 if left <= 0:
                     break
                 self._cond.wait(left)
-            changed = {s: copy.deepcopy(v) for s, v in self._values.items()
-                       if self._versions[s] > since}
+            changed = {
+                s: copy.deepcopy(v) for s, v in self._values.items() if self._versions[s] > since
+            }
             return self._version, changed
 
     @property

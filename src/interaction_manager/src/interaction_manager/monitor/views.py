@@ -13,7 +13,6 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
-
 from spring_common.people import TrackedPerson
 
 
@@ -25,8 +24,13 @@ def _finite(*values: float) -> bool:
     return all(isinstance(v, int | float) and math.isfinite(v) for v in values)
 
 
-def map_view(width: int, height: int, resolution_m: float, origin_xy_yaw: Sequence[float],
-             data: Sequence[int] | np.ndarray) -> dict[str, Any]:
+def map_view(
+    width: int,
+    height: int,
+    resolution_m: float,
+    origin_xy_yaw: Sequence[float],
+    data: Sequence[int] | np.ndarray,
+) -> dict[str, Any]:
     """An occupancy grid (row-major, row 0 at the origin, values -1 unknown, 0..100) as
     ``cells``: base64 of one byte per cell, 0 free, 1 occupied (>= 50), 2 unknown.
 
@@ -38,9 +42,13 @@ def map_view(width: int, height: int, resolution_m: float, origin_xy_yaw: Sequen
     if not (_finite(resolution_m, *origin_xy_yaw) and resolution_m > 0):
         raise ValueError(f"map: bad resolution {resolution_m!r} or origin {origin_xy_yaw!r}")
     coded = np.where(cells < 0, 2, np.where(cells >= 50, 1, 0)).astype(np.uint8)
-    return {"width": int(width), "height": int(height), "resolution_m": _r(resolution_m, 6),
-            "origin": [_r(v, 4) for v in origin_xy_yaw],
-            "cells": base64.b64encode(coded.tobytes()).decode("ascii")}
+    return {
+        "width": int(width),
+        "height": int(height),
+        "resolution_m": _r(resolution_m, 6),
+        "origin": [_r(v, 4) for v in origin_xy_yaw],
+        "cells": base64.b64encode(coded.tobytes()).decode("ascii"),
+    }
 
 
 def person_view(p: TrackedPerson, social: Mapping[str, Any] | None = None) -> dict[str, Any] | None:
@@ -51,19 +59,35 @@ def person_view(p: TrackedPerson, social: Mapping[str, Any] | None = None) -> di
     v = (p.vx, p.vy) if _finite(p.vx, p.vy) else (0.0, 0.0)
     social = social or {}
     distance = social.get("distance")
-    return {"id": p.id, "x": _r(p.x), "y": _r(p.y), "yaw": _r(p.yaw),
-            "vx": _r(v[0], 2), "vy": _r(v[1], 2), "posture": p.posture.name.lower(),
-            "engagement": p.engagement.name.lower(), "speaking": bool(p.speaking),
-            "group": p.group_id, "wants_to_interact": social.get("wants_to_interact"),
-            "reason": social.get("reason", ""),
-            "distance": _r(distance, 2) if _finite(distance) else None}
+    return {
+        "id": p.id,
+        "x": _r(p.x),
+        "y": _r(p.y),
+        "yaw": _r(p.yaw),
+        "vx": _r(v[0], 2),
+        "vy": _r(v[1], 2),
+        "posture": p.posture.name.lower(),
+        "engagement": p.engagement.name.lower(),
+        "speaking": bool(p.speaking),
+        "group": p.group_id,
+        "wants_to_interact": social.get("wants_to_interact"),
+        "reason": social.get("reason", ""),
+        "distance": _r(distance, 2) if _finite(distance) else None,
+    }
 
 
-def scene_view(robot: Sequence[float] | None, robot_radius_m: float | None, gaze: Sequence[float] | None, people: Iterable[TrackedPerson],
-               groups: Mapping[str, Sequence[str]], goal: Sequence[float] | None = None,
-               path: Iterable[Sequence[float]] = (), errors: Iterable[str] = (),
-               frame: str = "map", social: Mapping[str, Mapping[str, Any]] | None = None,
-               ) -> dict[str, Any]:
+def scene_view(
+    robot: Sequence[float] | None,
+    robot_radius_m: float | None,
+    gaze: Sequence[float] | None,
+    people: Iterable[TrackedPerson],
+    groups: Mapping[str, Sequence[str]],
+    goal: Sequence[float] | None = None,
+    path: Iterable[Sequence[float]] = (),
+    errors: Iterable[str] = (),
+    frame: str = "map",
+    social: Mapping[str, Mapping[str, Any]] | None = None,
+) -> dict[str, Any]:
     """The top-down scene: robot (x, y, yaw) and its radius, gaze target (x, y, z), people,
     groups (id -> members), navigation goal (x, y, yaw) and path [(x, y), ...], in ``frame``;
     ``social``: person id -> the manager's social state of that person (optional).
@@ -74,8 +98,12 @@ def scene_view(robot: Sequence[float] | None, robot_radius_m: float | None, gaze
     robot_v = None
     if robot is not None:
         if _finite(*robot):
-            robot_v = {"x": _r(robot[0]), "y": _r(robot[1]), "yaw": _r(robot[2]),
-                       "radius_m": None if robot_radius_m is None else _r(robot_radius_m)}
+            robot_v = {
+                "x": _r(robot[0]),
+                "y": _r(robot[1]),
+                "yaw": _r(robot[2]),
+                "radius_m": None if robot_radius_m is None else _r(robot_radius_m),
+            }
         else:
             errors.append("robot pose is not finite")
     gaze_v = None
@@ -95,10 +123,16 @@ def scene_view(robot: Sequence[float] | None, robot_radius_m: float | None, gaze
     if goal is not None and _finite(*goal):
         goal_v = {"x": _r(goal[0]), "y": _r(goal[1]), "yaw": _r(goal[2]) if len(goal) > 2 else None}
     path_v = [[_r(q[0], 2), _r(q[1], 2)] for q in path if _finite(q[0], q[1])]
-    return {"frame": frame, "robot": robot_v,
-            "gaze": gaze_v, "people": people_v,
-            "groups": [{"id": g, "members": list(m)} for g, m in sorted(groups.items())],
-            "goal": goal_v, "path": path_v, "errors": errors}
+    return {
+        "frame": frame,
+        "robot": robot_v,
+        "gaze": gaze_v,
+        "people": people_v,
+        "groups": [{"id": g, "members": list(m)} for g, m in sorted(groups.items())],
+        "goal": goal_v,
+        "path": path_v,
+        "errors": errors,
+    }
 
 
 def push_newest(items: list[dict[str, Any]], item: dict[str, Any], keep: int) -> list[dict]:

@@ -1,0 +1,144 @@
+"""The demo scenario's bookkeeping (ROS-free): which plan runs each world event should cause,
+and whether they did.
+
+``expected_steps(world)`` reads a world's timeline: a ``look_at_robot`` event should lead to
+``approach_and_greet`` for that person; a ``say`` event that the dialogue stand-in recognises as
+``call_robot`` from a group member to ``join_group`` for that group, and one recognised as
+``guide_request`` to ``guide`` for the speaker. :class:`ScenarioTracker` is fed the manager's plan
+statuses and attributes each finished run to the first pending step of its plan.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from interaction_manager.dialogue import ScriptedConversation
+
+
+@dataclass
+class Step:
+    """One expected plan run and what became of it."""
+
+    t: float  # time of the world event (s from the world's start)
+    plan: str
+    args: dict[str, str]  # arguments the run must have (subset)
+    why: str  # the world event, readable
+    outcome: str = "pending"  # pending | succeeded | failed | stopped | timed out
+    message: str = ""
+    duration_s: float = 0.0
+
+    @property
+    def done(self) -> bool:
+        return self.outcome != "pending"
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """A finished plan run, as the manager reported it."""
+
+    plan: str
+    args: dict[str, str]
+    state: str
+    message: str
+    started: float
+    ended: float
+
+
+def expected_steps(world: Any) -> list[Step]:
+    """The steps a world's timeline should cause (see the module docstring)."""
+    bot = ScriptedConversation()
+    group_of = {m: g.id for g in world.groups for m in g.members}
+    steps: list[Step] = []
+    seen_look: set[str] = set()
+    for e in sorted(world.events, key=lambda e: e.t):
+        if e.type == "look_at_robot" and e.person not in seen_look:
+            seen_look.add(e.person)
+            steps.append(
+                Step(
+                    e.t,
+                    "approach_and_greet",
+                    {"target": e.person},
+                    f"t={e.t:g} s: {e.person} looks at the robot",
+                )
+            )
+        elif e.type == "say":
+            intent, entities = bot.recognise(e.text)
+            if intent == "call_robot" and e.person in group_of:
+                steps.append(
+                    Step(
+                        e.t,
+                        "join_group",
+                        {"group": group_of[e.person]},
+                        f"t={e.t:g} s: {e.person} says {e.text!r}",
+                    )
+                )
+            elif intent == "guide_request" and entities.get("place") in world.places:
+                steps.append(
+                    Step(
+                        e.t,
+                        "guide",
+                        {"person": e.person, "place": entities["place"]},
+                        f"t={e.t:g} s: {e.person} says {e.text!r}",
+                    )
+                )
+    return steps
+
+
+def parse_arguments(pairs: Iterable[str]) -> dict[str, str]:
+    """PlanStatus.arguments ("key=json") -> {key: plain string}."""
+    out = {}
+    for pair in pairs:
+        key, _, value = pair.partition("=")
+        out[key] = value.strip('"')
+    return out
+
+
+@dataclass
+class ScenarioTracker:
+    steps: list[Step]
+    runs: list[RunRecord] = field(default_factory=list)
+    _seen: set[tuple[str, float]] = field(default_factory=set)
+
+    def update(self, statuses: Iterable[Mapping[str, Any]]) -> list[RunRecord]:
+        """Feed plan statuses (name, state, message, arguments, started, ended); returns the
+        runs that finished since the last call."""
+        new = []
+        for s in statuses:
+            if s["state"] not in ("succeeded", "failed", "stopped") or s["name"] in (
+                "warmup",
+                "idle",
+            ):
+                continue
+            key = (s["name"], round(float(s["started"]), 3))
+            if key in self._seen:
+                continue
+            self._seen.add(key)
+            run = RunRecord(s["name"], parse_arguments(s["arguments"]), s["state"], s["message"],
+                            float(s["started"]), float(s["ended"]))  # fmt: skip
+            self.runs.append(run)
+            new.append(run)
+            for step in self.steps:
+                if (
+                    not step.done
+                    and step.plan == run.plan
+                    and all(run.args.get(k) == v for k, v in step.args.items())
+                ):
+                    step.outcome, step.message = run.state, run.message
+                    step.duration_s = run.ended - run.started
+                    break
+        return new
+
+    def time_out(self) -> None:
+        for step in self.steps:
+            if not step.done:
+                step.outcome, step.message = "timed out", "the plan did not run to its end in time"
+
+    @property
+    def finished(self) -> bool:
+        return all(s.done for s in self.steps)
+
+    @property
+    def ok(self) -> bool:
+        return bool(self.steps) and all(s.outcome == "succeeded" for s in self.steps)

@@ -1,0 +1,54 @@
+"""The demo scenario's bookkeeping: expected steps from a world, runs attributed to them."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from interaction_manager.scenario import ScenarioTracker, expected_steps
+from spring_common.world import load_world
+
+WORLDS = Path(__file__).resolve().parents[3] / "spring_bringup" / "worlds"
+
+
+def status(name, state, started, ended=0.0, message="", **args):
+    return {
+        "name": name,
+        "state": state,
+        "message": message,
+        "started": started,
+        "ended": ended,
+        "arguments": [f'{k}="{v}"' for k, v in args.items()],
+    }
+
+
+def test_demo_world_expects_the_three_interactions():
+    steps = expected_steps(load_world(WORLDS / "waiting_room_demo.yaml"))
+    assert [(s.plan, s.args) for s in steps] == [
+        ("approach_and_greet", {"target": "p7"}),
+        ("join_group", {"group": "g1"}),
+        ("guide", {"person": "p7", "place": "reception_desk"}),
+    ]
+
+
+def test_runs_are_attributed_once_to_the_matching_step():
+    tracker = ScenarioTracker(expected_steps(load_world(WORLDS / "waiting_room_demo.yaml")))
+    assert tracker.update([status("approach_and_greet", "running", 10.0, target="p7")]) == []
+    new = tracker.update(
+        [
+            status("approach_and_greet", "failed", 5.0, 6.0, "left", target="p3"),
+            status("idle", "stopped", 1.0, 2.0),
+        ]
+    )
+    assert [r.args for r in new] == [{"target": "p3"}] and not tracker.steps[0].done  # not p7
+    tracker.update(
+        [status("approach_and_greet", "succeeded", 10.0, 22.5, "reached done", target="p7")]
+    )
+    tracker.update(
+        [status("approach_and_greet", "succeeded", 10.0, 22.5, "reached done", target="p7")]
+    )
+    assert (tracker.steps[0].outcome, tracker.steps[0].duration_s) == ("succeeded", 12.5)
+    assert len(tracker.runs) == 2
+    tracker.update([status("join_group", "succeeded", 30.0, 40.0, group="g1")])
+    assert not tracker.finished and not tracker.ok
+    tracker.time_out()
+    assert tracker.steps[2].outcome == "timed out" and not tracker.ok

@@ -21,7 +21,7 @@ from spring_nvb_msgs.msg import GestureAction, GestureGoal
 def parse_target(text: str, goal: GestureGoal) -> None:
     """``person:ID`` or ``X,Y,Z[@FRAME]`` (frame default base_footprint) into the goal."""
     if text.startswith("person:"):
-        goal.target_type, goal.target_id = GestureGoal.TARGET_PERSON, text[len("person:"):]
+        goal.target_type, goal.target_id = GestureGoal.TARGET_PERSON, text[len("person:") :]
         return
     coords, _, frame = text.partition("@")
     try:
@@ -35,8 +35,9 @@ def parse_target(text: str, goal: GestureGoal) -> None:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("name", nargs="?", help="motion name (see --list)")
     parser.add_argument("--target", help="person:ID or X,Y,Z[@FRAME] for pointing gestures")
     parser.add_argument("--timeout", type=float, default=0.0, help="seconds, 0 = none")
@@ -57,14 +58,17 @@ def main() -> int:
         parse_target(args.target, goal)
     client = actionlib.SimpleActionClient("/behaviour/gesture", GestureAction)
     if not client.wait_for_server(rospy.Duration(10.0)):
-        print("no /behaviour/gesture server: roslaunch gesture_generation gesture.launch",
-              file=sys.stderr)
+        print(
+            "no /behaviour/gesture server: roslaunch gesture_generation gesture.launch",
+            file=sys.stderr,
+        )
         return 1
     client.send_goal(goal, feedback_cb=lambda f: print(f"\rprogress {f.progress:4.0%}", end=""))
     client.wait_for_result()
     result = client.get_result()
-    print(f"\n{args.name}: error_code {result.error_code}: {result.message} "
-          f"({result.duration:.2f} s)")
+    print(
+        f"\n{args.name}: error_code {result.error_code}: {result.message} ({result.duration:.2f} s)"
+    )
     return 0 if result.error_code == result.SUCCEEDED else 1
 
 

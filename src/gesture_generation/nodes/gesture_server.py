@@ -2,10 +2,10 @@
 """The gesture action server (/behaviour/gesture) and its play_motion alias (/play_motion)."""
 
 import rospy
-
-from gesture_generation.config import GestureConfig
 from gesture_generation.ros_server import GestureServer
 from spring_common.ros_robot import load_frames, load_robot_model
+
+from gesture_generation.config import GestureConfig
 
 
 def main() -> None:

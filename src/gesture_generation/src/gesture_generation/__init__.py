@@ -1,1 +1,1 @@
-"""ARI's gesture library and the gesture action server (iconic gestures; co-speech gestures later)."""
+"""ARI's gesture library and the gesture action server (iconic gestures; co-speech later)."""

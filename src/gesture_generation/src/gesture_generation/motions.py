@@ -29,7 +29,6 @@ from typing import Any
 
 import numpy as np
 import yaml
-
 from spring_common.robot_model import RobotModel, RobotModelError
 
 
@@ -54,7 +53,7 @@ class Motion:
 
     def final(self) -> dict[str, float]:
         """The last point as ``{joint: position}``."""
-        return dict(zip(self.joints, self.positions[-1].tolist()))
+        return dict(zip(self.joints, self.positions[-1].tolist(), strict=True))
 
 
 def _number(value: Any, what: str) -> float:
@@ -82,9 +81,14 @@ def parse_motion(name: str, data: Any) -> Motion:
         if key not in data:
             raise MotionError(f"{where}: no '{key}'")
     joints = data["joints"]
-    if (not isinstance(joints, (list, tuple)) or not joints
-            or not all(isinstance(j, str) and j for j in joints)):
-        raise MotionError(f"{where}: joints must be a non-empty list of joint names, got {joints!r}")
+    if (
+        not isinstance(joints, (list, tuple))
+        or not joints
+        or not all(isinstance(j, str) and j for j in joints)
+    ):
+        raise MotionError(
+            f"{where}: joints must be a non-empty list of joint names, got {joints!r}"
+        )
     if len(set(joints)) != len(joints):
         dup = sorted({j for j in joints if joints.count(j) > 1})
         raise MotionError(f"{where}: joints listed twice: {', '.join(dup)}")
@@ -94,14 +98,19 @@ def parse_motion(name: str, data: Any) -> Motion:
     times, positions, velocities = [], [], []
     for k, point in enumerate(points, start=1):
         at = f"{where}, point {k}"
-        if not isinstance(point, Mapping) or "positions" not in point or "time_from_start" not in point:
+        if (
+            not isinstance(point, Mapping)
+            or "positions" not in point
+            or "time_from_start" not in point
+        ):
             raise MotionError(f"{at}: needs time_from_start and positions, got {point!r}")
         t = _number(point["time_from_start"], f"{at}: time_from_start")
         if t < 0:
             raise MotionError(f"{at}: time_from_start {t} is negative")
         if times and t <= times[-1]:
             raise MotionError(
-                f"{at}: time_from_start {t} s is not after point {k - 1}'s {times[-1]} s")
+                f"{at}: time_from_start {t} s is not after point {k - 1}'s {times[-1]} s"
+            )
         times.append(t)
         positions.append(_numbers(point["positions"], len(joints), f"{at}: positions"))
         if "velocities" in point:
@@ -125,7 +134,9 @@ def parse_motion(name: str, data: Any) -> Motion:
 def parse_motions(data: Any) -> dict[str, Motion]:
     """All motions of a ``motions`` dictionary (``/play_motion/motions``)."""
     if not isinstance(data, Mapping):
-        raise MotionError(f"motions must be a dictionary of name -> motion, got {type(data).__name__}")
+        raise MotionError(
+            f"motions must be a dictionary of name -> motion, got {type(data).__name__}"
+        )
     return {str(name): parse_motion(str(name), body) for name, body in data.items()}
 
 
@@ -172,7 +183,8 @@ def validate_motion(motion: Motion, model: RobotModel, velocity_scale: float = 1
             if not joint.within(q):
                 raise MotionError(
                     f"{where}, joint '{name}', point {k + 1}: position {q:.4f} rad is outside the "
-                    f"limits [{joint.lower:.4f}, {joint.upper:.4f}]")
+                    f"limits [{joint.lower:.4f}, {joint.upper:.4f}]"
+                )
             if k == 0:
                 continue
             dt = motion.times[k] - motion.times[k - 1]
@@ -180,15 +192,17 @@ def validate_motion(motion: Motion, model: RobotModel, velocity_scale: float = 1
             if speed > vmax + 1e-9:
                 raise MotionError(
                     f"{where}, joint '{name}', point {k + 1}: moving from point {k} needs "
-                    f"{speed:.3f} rad/s, above the limit {vmax:.3f} rad/s")
+                    f"{speed:.3f} rad/s, above the limit {vmax:.3f} rad/s"
+                )
             if motion.velocities is not None and abs(motion.velocities[k, j]) > vmax + 1e-9:
                 raise MotionError(
-                    f"{where}, joint '{name}', point {k + 1}: velocity {motion.velocities[k, j]:.3f} "
-                    f"rad/s is above the limit {vmax:.3f} rad/s")
+                    f"{where}, joint '{name}', point {k + 1}: velocity "
+                    f"{motion.velocities[k, j]:.3f} rad/s is above the limit {vmax:.3f} rad/s"
+                )
 
 
 def validate_all(motions: Mapping[str, Motion], model: RobotModel) -> dict[str, str]:
-    """Validate every motion; returns ``{name: error}`` for those that fail (empty when all pass)."""
+    """Validate every motion: ``{name: error}`` of those that fail (empty when all pass)."""
     errors = {}
     for name, motion in motions.items():
         try:

@@ -21,9 +21,9 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from spring_common.robot_model import RobotModel
 
 from gesture_generation.motions import Motion, MotionError
-from spring_common.robot_model import RobotModel
 
 
 @dataclass(frozen=True)
@@ -57,8 +57,12 @@ class Plan:
         s = (t - t0) / h
         h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
         h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
-        return (h00 * self.positions[k] + h10 * h * self.velocities[k]
-                + h01 * self.positions[k + 1] + h11 * h * self.velocities[k + 1])
+        return (
+            h00 * self.positions[k]
+            + h10 * h * self.velocities[k]
+            + h01 * self.positions[k + 1]
+            + h11 * h * self.velocities[k + 1]
+        )
 
     def split(self, groups: Mapping[str, Sequence[str]]) -> dict[str, list[int]]:
         """Column indices of the plan's joints per group (controller); joints of no group raise."""
@@ -68,7 +72,8 @@ class Plan:
             if owner is None:
                 raise MotionError(
                     f"motion '{self.name}': joint '{joint}' is driven by none of the controllers "
-                    f"{', '.join(sorted(groups))}")
+                    f"{', '.join(sorted(groups))}"
+                )
             out.setdefault(owner, []).append(j)
         return out
 
@@ -85,10 +90,14 @@ def waypoint_velocities(times: np.ndarray, positions: np.ndarray) -> np.ndarray:
 
 
 def approach_time(
-    model: RobotModel, joints: Sequence[str], start: np.ndarray, first: np.ndarray,
-    speed_radps: float, min_s: float,
+    model: RobotModel,
+    joints: Sequence[str],
+    start: np.ndarray,
+    first: np.ndarray,
+    speed_radps: float,
+    min_s: float,
 ) -> float:
-    """Time to move from ``start`` to ``first`` at ``speed_radps`` (capped at each joint's limit)."""
+    """Time from ``start`` to ``first`` at ``speed_radps`` (capped at each joint's limit)."""
     vmax = np.array([min(speed_radps, model.joint(j).max_velocity) for j in joints])
     return max(min_s, float(np.max(np.abs(first - start) / vmax)))
 
@@ -109,13 +118,15 @@ def plan_motion(
     missing = [j for j in motion.joints if j not in current]
     if missing:
         raise MotionError(
-            f"motion '{motion.name}': no current position for {', '.join(missing)} in joint_states")
+            f"motion '{motion.name}': no current position for {', '.join(missing)} in joint_states"
+        )
     start = np.array([current[j] for j in motion.joints], dtype=float)
     first = motion.positions[0]
     t0 = float(motion.times[0])
     if t0 == 0.0:
-        approach = approach_time(model, motion.joints, start, first, approach_speed_radps,
-                                 approach_min_s)
+        approach = approach_time(
+            model, motion.joints, start, first, approach_speed_radps, approach_min_s
+        )
     else:
         fastest = approach_time(model, motion.joints, start, first, np.inf, 0.0)
         approach = max(t0, fastest)
@@ -193,9 +204,12 @@ class Tracker:
         deviation = np.abs(plan.sample(now) - actual)
         worst = int(np.argmax(deviation))
         if tol.path_rad > 0 and elapsed_s < plan.duration_s and deviation[worst] > tol.path_rad:
-            return Status(State.PATH_ERROR, progress,
-                          f"joint '{plan.joints[worst]}' is {deviation[worst]:.3f} rad off the "
-                          f"trajectory at t={elapsed_s:.2f} s (path tolerance {tol.path_rad} rad)")
+            return Status(
+                State.PATH_ERROR,
+                progress,
+                f"joint '{plan.joints[worst]}' is {deviation[worst]:.3f} rad off the "
+                f"trajectory at t={elapsed_s:.2f} s (path tolerance {tol.path_rad} rad)",
+            )
         if elapsed_s < plan.duration_s:
             return Status(State.RUNNING, min(progress, 0.99))
         goal_error = np.abs(plan.goal - actual)
@@ -203,8 +217,11 @@ class Tracker:
         if goal_error[worst] <= tol.goal_rad:
             return Status(State.SUCCEEDED, 1.0)
         if elapsed_s > plan.duration_s + tol.goal_time_s:
-            return Status(State.GOAL_NOT_REACHED, progress,
-                          f"joint '{plan.joints[worst]}' ended {goal_error[worst]:.3f} rad from its "
-                          f"goal {plan.goal[worst]:.3f} rad, {tol.goal_time_s} s after the "
-                          f"trajectory's end (goal tolerance {tol.goal_rad} rad)")
+            return Status(
+                State.GOAL_NOT_REACHED,
+                progress,
+                f"joint '{plan.joints[worst]}' ended {goal_error[worst]:.3f} rad from its "
+                f"goal {plan.goal[worst]:.3f} rad, {tol.goal_time_s} s after the "
+                f"trajectory's end (goal tolerance {tol.goal_rad} rad)",
+            )
         return Status(State.RUNNING, min(progress, 0.99))

@@ -21,9 +21,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import minimize
+from spring_common.robot_model import RobotModel
 
 from gesture_generation.motions import Motion
-from spring_common.robot_model import RobotModel
 
 
 @dataclass(frozen=True)
@@ -39,8 +39,14 @@ def chain_joints(model: RobotModel, root: str, tip: str) -> list[str]:
     return [j.name for j in model.chain(root, tip) if j.movable]
 
 
-def _direction(model: RobotModel, root: str, tip: str, positions: Mapping[str, float],
-               mode: str, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _direction(
+    model: RobotModel,
+    root: str,
+    tip: str,
+    positions: Mapping[str, float],
+    mode: str,
+    target: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
     """The aimed unit direction and the unit direction to the target, both in ``root``."""
     tip_pose = model.transform(root, tip, positions)
     if mode == "x_axis":
@@ -51,13 +57,20 @@ def _direction(model: RobotModel, root: str, tip: str, positions: Mapping[str, f
         origin = origin[:3, 3]
         direction = tip_pose[:3, 3] - origin
     to_target = target - origin
-    return (direction / np.linalg.norm(direction),
-            to_target / max(float(np.linalg.norm(to_target)), 1e-9))
+    return (
+        direction / np.linalg.norm(direction),
+        to_target / max(float(np.linalg.norm(to_target)), 1e-9),
+    )
 
 
 def aim_chain(
-    model: RobotModel, root: str, tip: str, target: np.ndarray, mode: str = "x_axis",
-    seed: Mapping[str, float] | None = None, fixed: Mapping[str, float] | None = None,
+    model: RobotModel,
+    root: str,
+    tip: str,
+    target: np.ndarray,
+    mode: str = "x_axis",
+    seed: Mapping[str, float] | None = None,
+    fixed: Mapping[str, float] | None = None,
     prior_weight: float = 0.01,
 ) -> Aim:
     """Joints of the chain ``root -> tip`` aiming ``tip`` at ``target`` (see the module text).
@@ -75,22 +88,29 @@ def aim_chain(
     seed_q = np.array([j.clamp((seed or {}).get(j.name, 0.0)) for j in joints])
 
     def cost(q: np.ndarray) -> float:
-        positions = {**fixed, **dict(zip(names, q))}
+        positions = {**fixed, **dict(zip(names, q, strict=True))}
         aimed, wanted = _direction(model, root, tip, positions, mode, target)
         return 1.0 - float(aimed @ wanted) + prior_weight * float(np.sum((q - seed_q) ** 2))
 
-    starts = [seed_q, np.array([np.clip(0.0, lo, hi) for lo, hi in bounds]),
-              np.array([0.5 * (lo + hi) for lo, hi in bounds])]
-    best = min((minimize(cost, s, method="L-BFGS-B", bounds=bounds) for s in starts),
-               key=lambda r: r.fun)
+    starts = [
+        seed_q,
+        np.array([np.clip(0.0, lo, hi) for lo, hi in bounds]),
+        np.array([0.5 * (lo + hi) for lo, hi in bounds]),
+    ]
+    best = min(
+        (minimize(cost, s, method="L-BFGS-B", bounds=bounds) for s in starts), key=lambda r: r.fun
+    )
     q = np.clip(best.x, [b[0] for b in bounds], [b[1] for b in bounds])
-    positions = {**fixed, **dict(zip(names, q.tolist()))}
+    positions = {**fixed, **dict(zip(names, q.tolist(), strict=True))}
     aimed, wanted = _direction(model, root, tip, positions, mode, target)
     return Aim(positions, float(np.arccos(np.clip(aimed @ wanted, -1.0, 1.0))))
 
 
 def pointing_motion(
-    base: Motion, pose: Mapping[str, float], model: RobotModel, hold_s: float,
+    base: Motion,
+    pose: Mapping[str, float],
+    model: RobotModel,
+    hold_s: float,
     speed_radps: float,
 ) -> Motion:
     """``base`` with its pointing pose replaced: go to ``pose``, hold ``hold_s``, end as ``base``.
@@ -99,7 +119,7 @@ def pointing_motion(
     (the point before the last). Timing of the return follows ``speed_radps``.
     """
     joints = tuple(dict.fromkeys([*base.joints, *pose]))
-    held = dict(zip(base.joints, base.positions[max(len(base.times) - 2, 0)].tolist()))
+    held = dict(zip(base.joints, base.positions[max(len(base.times) - 2, 0)].tolist(), strict=True))
     final = base.final()
     aim = np.array([pose.get(j, held.get(j, final.get(j, 0.0))) for j in joints])
     end = np.array([final.get(j, aim[i]) for i, j in enumerate(joints)])

@@ -22,18 +22,29 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import JointState
+from spring_common.robot_model import Frames, RobotModel
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from gesture_generation.config import GestureConfig
 from gesture_generation.motions import (
-    Motion, MotionError, motions_of_document, parse_motion, parse_motions, validate_all,
-    validate_motion)
+    Motion,
+    MotionError,
+    motions_of_document,
+    parse_motion,
+    parse_motions,
+    validate_all,
+    validate_motion,
+)
 from gesture_generation.planning import Plan, State, Tracker, plan_motion
 from gesture_generation.pointing import aim_chain, pointing_motion
-from spring_common.robot_model import Frames, RobotModel
 from spring_nvb_msgs.msg import (
-    GestureAction, GestureFeedback, GestureGoal, GestureResult, PlayMotionAction,
-    PlayMotionResult)
+    GestureAction,
+    GestureFeedback,
+    GestureGoal,
+    GestureResult,
+    PlayMotionAction,
+    PlayMotionResult,
+)
 
 SUCCEEDED = GestureResult.SUCCEEDED
 MOTION_NOT_FOUND = GestureResult.MOTION_NOT_FOUND
@@ -87,12 +98,16 @@ class JointStates:
 
     def update(self, msg: JointState) -> None:
         if len(msg.position) != len(msg.name):
-            rospy.logwarn_throttle(5.0, "gesture: /joint_states with %d names and %d positions: "
-                                   "ignored", len(msg.name), len(msg.position))
+            rospy.logwarn_throttle(
+                5.0,
+                "gesture: /joint_states with %d names and %d positions: ignored",
+                len(msg.name),
+                len(msg.position),
+            )
             return
         now = rospy.get_time()
         with self._lock:
-            for name, position in zip(msg.name, msg.position):
+            for name, position in zip(msg.name, msg.position, strict=True):
                 if np.isfinite(position):
                     self._positions[name] = float(position)
                     self._stamps[name] = now
@@ -104,18 +119,23 @@ class JointStates:
             missing = [j for j in joints if j not in self._positions]
             stale = [j for j in joints if j in self._stamps and now - self._stamps[j] > max_age_s]
             if missing or stale:
-                what = (f"no position of {', '.join(missing)}" if missing else
-                        f"{', '.join(stale)} not updated for more than {max_age_s} s")
+                what = (
+                    f"no position of {', '.join(missing)}"
+                    if missing
+                    else f"{', '.join(stale)} not updated for more than {max_age_s} s"
+                )
                 raise GoalFailure(OTHER_ERROR, f"/joint_states: {what}; is the robot running?")
             return {j: self._positions[j] for j in joints}
 
 
 def _quaternion_matrix(x: float, y: float, z: float, w: float) -> np.ndarray:
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 class GestureServer:
@@ -128,26 +148,38 @@ class GestureServer:
         self.groups = {c: model.joints_of_group(prefix) for c, prefix in config.controllers.items()}
         empty = [c for c, joints in self.groups.items() if not joints]
         if empty:
-            raise ValueError(f"parameter controllers: no joint of the robot description matches "
-                             f"the prefix of {empty}")
-        self._commands = {c: rospy.Publisher(f"/{c}/command", JointTrajectory, queue_size=1)
-                          for c in self.groups}
+            raise ValueError(
+                f"parameter controllers: no joint of the robot description matches "
+                f"the prefix of {empty}"
+            )
+        self._commands = {
+            c: rospy.Publisher(f"/{c}/command", JointTrajectory, queue_size=1) for c in self.groups
+        }
         self._look_at = rospy.Publisher(config.look_at_topic, PointStamped, queue_size=1)
         self._tf = tf2_ros.Buffer()
         self._tf_listener = tf2_ros.TransformListener(self._tf)
         self.joints = JointStates()
-        self._joint_sub = rospy.Subscriber("/joint_states", JointState, self.joints.update,
-                                           queue_size=5)
+        self._joint_sub = rospy.Subscriber(
+            "/joint_states", JointState, self.joints.update, queue_size=5
+        )
         self._cv = threading.Condition()
         self._active: Job | None = None
         self._pending: Job | None = None
         self._servers = [
-            actionlib.ActionServer("/behaviour/gesture", GestureAction,
-                                   partial(self._on_goal, "gesture"), self._on_cancel,
-                                   auto_start=False),
-            actionlib.ActionServer("/play_motion", PlayMotionAction,
-                                   partial(self._on_goal, "play_motion"), self._on_cancel,
-                                   auto_start=False),
+            actionlib.ActionServer(
+                "/behaviour/gesture",
+                GestureAction,
+                partial(self._on_goal, "gesture"),
+                self._on_cancel,
+                auto_start=False,
+            ),
+            actionlib.ActionServer(
+                "/play_motion",
+                PlayMotionAction,
+                partial(self._on_goal, "play_motion"),
+                self._on_cancel,
+                auto_start=False,
+            ),
         ]
         self._worker = threading.Thread(target=self._run, name="gesture_worker", daemon=True)
         rospy.on_shutdown(self._wake)
@@ -155,16 +187,21 @@ class GestureServer:
     def check_library(self) -> dict[str, str]:
         """Validate every motion on the parameter server now; log and return the failures."""
         try:
-            motions = parse_motions(motions_of_document(
-                {"motions": rospy.get_param(self.cfg.motions_param, {})}))
+            motions = parse_motions(
+                motions_of_document({"motions": rospy.get_param(self.cfg.motions_param, {})})
+            )
         except MotionError as err:
             rospy.logerr("gesture: %s: %s", self.cfg.motions_param, err)
             return {"*": str(err)}
         errors = validate_all(motions, self.model)
         for err in errors.values():
             rospy.logerr("gesture: %s (this motion will be refused)", err)
-        rospy.loginfo("gesture: %d motions under %s, %d valid", len(motions),
-                      self.cfg.motions_param, len(motions) - len(errors))
+        rospy.loginfo(
+            "gesture: %d motions under %s, %d valid",
+            len(motions),
+            self.cfg.motions_param,
+            len(motions) - len(errors),
+        )
         return errors
 
     def start(self) -> None:
@@ -177,8 +214,9 @@ class GestureServer:
     def _on_goal(self, kind: str, handle: actionlib.ServerGoalHandle) -> None:
         goal = handle.get_goal()
         if kind == "gesture":
-            request = Request(goal.name, goal.target_type, goal.target_id, goal.point,
-                              float(goal.timeout))
+            request = Request(
+                goal.name, goal.target_type, goal.target_id, goal.point, float(goal.timeout)
+            )
         else:
             request = Request(goal.motion_name)
         job = Job(handle, kind, request)
@@ -186,12 +224,22 @@ class GestureServer:
             busy = self._active or self._pending
             if busy and self.cfg.busy_policy == "reject":
                 handle.set_accepted()
-                self._finish(job, "aborted", CONTROLLER_BUSY,
-                             f"busy playing '{busy.request.name}' (busy_policy: reject)", 0.0)
+                self._finish(
+                    job,
+                    "aborted",
+                    CONTROLLER_BUSY,
+                    f"busy playing '{busy.request.name}' (busy_policy: reject)",
+                    0.0,
+                )
                 return
             if self._pending is not None:
-                self._finish(self._pending, "cancelled", OTHER_ERROR,
-                             f"superseded by '{request.name}' before it started", 0.0)
+                self._finish(
+                    self._pending,
+                    "cancelled",
+                    OTHER_ERROR,
+                    f"superseded by '{request.name}' before it started",
+                    0.0,
+                )
             if self._active is not None:
                 self._active.preempted_by = request.name
             self._pending = job
@@ -201,8 +249,9 @@ class GestureServer:
         goal_id = handle.get_goal_id().id
         with self._cv:
             if self._pending is not None and self._pending.id == goal_id:
-                self._finish(self._pending, "cancelled", OTHER_ERROR, "cancelled before it started",
-                             0.0)
+                self._finish(
+                    self._pending, "cancelled", OTHER_ERROR, "cancelled before it started", 0.0
+                )
                 self._pending = None
             elif self._active is not None and self._active.id == goal_id:
                 self._active.cancel = True
@@ -253,8 +302,13 @@ class GestureServer:
             with self._cv:
                 cancel, preempted_by = job.cancel, job.preempted_by
             if preempted_by is not None:  # the next goal plans from wherever the joints are
-                self._finish(job, "cancelled", OTHER_ERROR,
-                             f"preempted by '{preempted_by}' after {elapsed:.2f} s", elapsed)
+                self._finish(
+                    job,
+                    "cancelled",
+                    OTHER_ERROR,
+                    f"preempted by '{preempted_by}' after {elapsed:.2f} s",
+                    elapsed,
+                )
                 return
             if cancel:
                 message = self._go_to_rest()
@@ -262,9 +316,14 @@ class GestureServer:
                 return
             if timeout_s > 0 and elapsed > timeout_s:
                 self._hold(plan.joints)
-                self._finish(job, "aborted", GOAL_NOT_REACHED,
-                             f"timed out after {timeout_s:.2f} s of {plan.duration_s:.2f} s; the "
-                             "joints stopped where they were", elapsed)
+                self._finish(
+                    job,
+                    "aborted",
+                    GOAL_NOT_REACHED,
+                    f"timed out after {timeout_s:.2f} s of {plan.duration_s:.2f} s; the "
+                    "joints stopped where they were",
+                    elapsed,
+                )
                 return
             try:
                 actual = self.joints.get(plan.joints, self.cfg.joint_state_timeout_s)
@@ -276,8 +335,13 @@ class GestureServer:
             if job.kind == "gesture":
                 job.handle.publish_feedback(GestureFeedback(progress=status.progress))
             if status.state is State.SUCCEEDED:
-                self._finish(job, "succeeded", SUCCEEDED,
-                             f"'{plan.name}' played in {elapsed:.2f} s", rospy.get_time() - started)
+                self._finish(
+                    job,
+                    "succeeded",
+                    SUCCEEDED,
+                    f"'{plan.name}' played in {elapsed:.2f} s",
+                    rospy.get_time() - started,
+                )
                 return
             if status.state in (State.PATH_ERROR, State.GOAL_NOT_REACHED):
                 self._hold(plan.joints)
@@ -302,8 +366,9 @@ class GestureServer:
                 except MotionError as err:
                     raise GoalFailure(TRAJECTORY_ERROR, f"pointing at the target: {err}") from None
         current = self.joints.get(motion.joints, self.cfg.joint_state_timeout_s)
-        plan = plan_motion(motion, current, self.model, self.cfg.approach_speed_radps,
-                           self.cfg.approach_min_s)
+        plan = plan_motion(
+            motion, current, self.model, self.cfg.approach_speed_radps, self.cfg.approach_min_s
+        )
         try:
             plan.split(self.groups)
         except MotionError as err:
@@ -312,13 +377,17 @@ class GestureServer:
 
     def _motion(self, name: str) -> Motion:
         if not _NAME.fullmatch(name or ""):
-            raise GoalFailure(MOTION_NOT_FOUND, f"'{name}' is not a motion name (letters, digits, _)")
+            raise GoalFailure(
+                MOTION_NOT_FOUND, f"'{name}' is not a motion name (letters, digits, _)"
+            )
         key = f"{self.cfg.motions_param}/{name}"
         if not rospy.has_param(key):
             known = sorted(rospy.get_param(self.cfg.motions_param, {}) or {})
-            raise GoalFailure(MOTION_NOT_FOUND,
-                              f"unknown motion '{name}' (no parameter {key}); known: "
-                              f"{', '.join(known) or 'none'}")
+            raise GoalFailure(
+                MOTION_NOT_FOUND,
+                f"unknown motion '{name}' (no parameter {key}); known: "
+                f"{', '.join(known) or 'none'}",
+            )
         try:
             motion = parse_motion(name, rospy.get_param(key))
             validate_motion(motion, self.model)
@@ -343,31 +412,66 @@ class GestureServer:
             if not p.header.frame_id:
                 raise GoalFailure(OTHER_ERROR, "target point has no header.frame_id")
             return self._in_base(p.header.frame_id, xyz, f"point in '{p.header.frame_id}'")
-        raise GoalFailure(OTHER_ERROR, f"target_type {request.target_type} is not one of "
-                                       "TARGET_NONE=0, TARGET_PERSON=1, TARGET_POINT=2")
+        raise GoalFailure(
+            OTHER_ERROR,
+            f"target_type {request.target_type} is not one of "
+            "TARGET_NONE=0, TARGET_PERSON=1, TARGET_POINT=2",
+        )
 
     def _in_base(self, frame: str, xyz: np.ndarray, what: str) -> np.ndarray:
         try:
-            tf = self._tf.lookup_transform(self.frames.base, frame.lstrip("/"), rospy.Time(0),
-                                           rospy.Duration(self.cfg.tf_timeout_s))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
-                tf2_ros.ExtrapolationException, tf2_ros.InvalidArgumentException) as err:
-            raise GoalFailure(OTHER_ERROR, f"unknown target {what}: no transform from "
-                                           f"'{frame}' to '{self.frames.base}' ({err})") from None
+            tf = self._tf.lookup_transform(
+                self.frames.base,
+                frame.lstrip("/"),
+                rospy.Time(0),
+                rospy.Duration(self.cfg.tf_timeout_s),
+            )
+        except (
+            tf2_ros.LookupException,
+            tf2_ros.ConnectivityException,
+            tf2_ros.ExtrapolationException,
+            tf2_ros.InvalidArgumentException,
+        ) as err:
+            raise GoalFailure(
+                OTHER_ERROR,
+                f"unknown target {what}: no transform from "
+                f"'{frame}' to '{self.frames.base}' ({err})",
+            ) from None
         q, t = tf.transform.rotation, tf.transform.translation
         return _quaternion_matrix(q.x, q.y, q.z, q.w) @ xyz + np.array([t.x, t.y, t.z])
 
     def _aimed(self, motion: Motion, name: str, target: np.ndarray) -> Motion:
         """The pointing motion with its held pose aimed at ``target`` (arm, head)."""
-        held = dict(zip(motion.joints, motion.positions[max(len(motion.times) - 2, 0)].tolist()))
-        head = aim_chain(self.model, self.frames.base, self.frames.eyes, target, "x_axis",
-                         seed=held)
-        arm = aim_chain(self.model, self.frames.base, self.cfg.pointing[name], target,
-                        "from_root_joint", seed=held)
-        rospy.loginfo("gesture: %s aims at %s: head off by %.2f rad, arm by %.2f rad", name,
-                      np.round(target, 2).tolist(), head.error_rad, arm.error_rad)
-        aimed = pointing_motion(motion, {**arm.positions, **head.positions}, self.model,
-                                self.cfg.point_hold_s, self.cfg.point_speed_radps)
+        held = dict(
+            zip(
+                motion.joints, motion.positions[max(len(motion.times) - 2, 0)].tolist(), strict=True
+            )
+        )
+        head = aim_chain(
+            self.model, self.frames.base, self.frames.eyes, target, "x_axis", seed=held
+        )
+        arm = aim_chain(
+            self.model,
+            self.frames.base,
+            self.cfg.pointing[name],
+            target,
+            "from_root_joint",
+            seed=held,
+        )
+        rospy.loginfo(
+            "gesture: %s aims at %s: head off by %.2f rad, arm by %.2f rad",
+            name,
+            np.round(target, 2).tolist(),
+            head.error_rad,
+            arm.error_rad,
+        )
+        aimed = pointing_motion(
+            motion,
+            {**arm.positions, **head.positions},
+            self.model,
+            self.cfg.point_hold_s,
+            self.cfg.point_speed_radps,
+        )
         validate_motion(aimed, self.model)
         return aimed
 
@@ -379,10 +483,13 @@ class GestureServer:
             msg.header.stamp = rospy.Time.now()
             msg.joint_names = [plan.joints[c] for c in columns]
             for k in range(1, len(plan.times)):
-                msg.points.append(JointTrajectoryPoint(
-                    positions=plan.positions[k, columns].tolist(),
-                    velocities=plan.velocities[k, columns].tolist(),
-                    time_from_start=rospy.Duration(float(plan.times[k]))))
+                msg.points.append(
+                    JointTrajectoryPoint(
+                        positions=plan.positions[k, columns].tolist(),
+                        velocities=plan.velocities[k, columns].tolist(),
+                        time_from_start=rospy.Duration(float(plan.times[k])),
+                    )
+                )
             self._commands[controller].publish(msg)
 
     def _hold(self, joints: Sequence[str]) -> None:
@@ -391,8 +498,9 @@ class GestureServer:
             now = self.joints.get(joints, float("inf"))
         except GoalFailure:
             return
-        motion = Motion("hold", tuple(joints), np.array([0.1]),
-                        np.array([[now[j] for j in joints]]))
+        motion = Motion(
+            "hold", tuple(joints), np.array([0.1]), np.array([[now[j] for j in joints]])
+        )
         self._send(plan_motion(motion, now, self.model, approach_min_s=0.1))
 
     def _hold_all(self) -> None:
@@ -405,8 +513,11 @@ class GestureServer:
         except GoalFailure as failure:
             self._hold_all()
             return f"no rest pose ({failure.message}); the joints stopped where they were"
-        self._send(plan_motion(rest, current, self.model, self.cfg.approach_speed_radps,
-                               self.cfg.approach_min_s))
+        self._send(
+            plan_motion(
+                rest, current, self.model, self.cfg.approach_speed_radps, self.cfg.approach_min_s
+            )
+        )
         return f"the arms return to the rest pose '{self.cfg.rest_motion}'"
 
     def _finish(self, job: Job, outcome: str, code: int, message: str, duration_s: float) -> None:

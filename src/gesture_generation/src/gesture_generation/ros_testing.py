@@ -33,12 +33,14 @@ class Recorder:
         self.states: list[tuple[float, dict[str, float]]] = []
         self.commands: list[Command] = []
         self._subs = [rospy.Subscriber("/joint_states", JointState, self._on_state)]
-        self._subs += [rospy.Subscriber(f"/{c}/command", JointTrajectory, self._on_command)
-                       for c in CONTROLLERS]
+        self._subs += [
+            rospy.Subscriber(f"/{c}/command", JointTrajectory, self._on_command)
+            for c in CONTROLLERS
+        ]
 
     def _on_state(self, msg: JointState) -> None:
         with self._lock:
-            self.states.append((rospy.get_time(), dict(zip(msg.name, msg.position))))
+            self.states.append((rospy.get_time(), dict(zip(msg.name, msg.position, strict=False))))
             del self.states[:-5000]
 
     def _on_command(self, msg: JointTrajectory) -> None:
@@ -77,7 +79,7 @@ class Recorder:
             for j, joint in enumerate(cmd.msg.joint_names):
                 if joint not in cmd.start:
                     continue
-                later = [c.received_s for c in commands[i + 1:] if joint in c.msg.joint_names]
+                later = [c.received_s for c in commands[i + 1 :] if joint in c.msg.joint_names]
                 end = min(later + [until_s])
                 values = [cmd.start[joint]] + [p.positions[j] for p in cmd.msg.points]
                 for t, state in self.states_between(cmd.received_s, end):

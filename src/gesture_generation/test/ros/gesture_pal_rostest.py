@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest client: PAL's ARI v2 motions file, as it is, played on the fake ARI (gesture_pal_motions.test).
+"""rostest client: PAL's ARI v2 motions file, as it is, on the fake ARI (gesture_pal_motions.test).
 
 The file loads under /play_motion/motions and its motions play through the /play_motion alias
 (the way ARI's own tools call them) with /joint_states following the trajectory; a goal while one
@@ -12,11 +12,17 @@ import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-
 from gesture_generation.ros_testing import Recorder
 from spring_common.testing import wait_for
+
 from spring_nvb_msgs.msg import (
-    GestureAction, GestureGoal, GestureResult, PlayMotionAction, PlayMotionGoal, PlayMotionResult)
+    GestureAction,
+    GestureGoal,
+    GestureResult,
+    PlayMotionAction,
+    PlayMotionGoal,
+    PlayMotionResult,
+)
 
 TRACKING_TOLERANCE_RAD = 0.1
 # A sample that covers the file's shapes: 12 joints (start_ari, bow), a reversed joint order
@@ -52,16 +58,23 @@ class PalMotionsTest(unittest.TestCase):
                 failures.append(f"{name}: no result")
                 continue
             result = self.alias.get_result()
-            if (self.alias.get_state(), result.error_code) != (GoalStatus.SUCCEEDED,
-                                                               PlayMotionResult.SUCCEEDED):
+            if (self.alias.get_state(), result.error_code) != (
+                GoalStatus.SUCCEEDED,
+                PlayMotionResult.SUCCEEDED,
+            ):
                 failures.append(f"{name}: {result.error_code} {result.error_string}")
             error, where = self.rec.worst_tracking_error(since, self.rec.mark())
             if error >= TRACKING_TOLERANCE_RAD:
                 failures.append(f"{name}: joint_states {error:.3f} rad off at {where}")
-            goal = dict(zip(motions[name]["joints"], motions[name]["points"][-1]["positions"]))
+            goal = dict(
+                zip(motions[name]["joints"], motions[name]["points"][-1]["positions"], strict=True)
+            )
             try:  # the server saw the goal reached; this node's latest sample may be older
-                wait_for(lambda g=goal: all(abs(self.rec.position(j) - q) <= 0.05
-                                            for j, q in g.items()), 2.0, f"{name} at its goal")
+                wait_for(
+                    lambda g=goal: all(abs(self.rec.position(j) - q) <= 0.05 for j, q in g.items()),
+                    2.0,
+                    f"{name} at its goal",
+                )
             except AssertionError as err:
                 failures.append(str(err))
         self.assertEqual(failures, [])

@@ -15,16 +15,22 @@ import rostest
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PointStamped
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
-
 from gesture_generation.ros_testing import Recorder
 from spring_common.robot_model import RobotModel
 from spring_common.testing import wait_for
-from spring_nvb_msgs.msg import (
-    GestureAction, GestureGoal, GestureResult, PlayMotionAction, PlayMotionGoal, PlayMotionResult)
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-TRACKING_TOLERANCE_RAD = 0.1   # joint_states vs the commanded trajectory (50 Hz sampling jitter)
-PERSON = "p1"                  # gesture_room.yaml: ahead-left, about 38 deg
+from spring_nvb_msgs.msg import (
+    GestureAction,
+    GestureGoal,
+    GestureResult,
+    PlayMotionAction,
+    PlayMotionGoal,
+    PlayMotionResult,
+)
+
+TRACKING_TOLERANCE_RAD = 0.1  # joint_states vs the commanded trajectory (50 Hz sampling jitter)
+PERSON = "p1"  # gesture_room.yaml: ahead-left, about 38 deg
 
 
 class GestureServerTest(unittest.TestCase):
@@ -44,12 +50,14 @@ class GestureServerTest(unittest.TestCase):
 
     def play(self, name: str, timeout_s: float = 60.0, **fields) -> tuple[int, GestureResult]:
         self.client.send_goal(GestureGoal(name=name, **fields))
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(timeout_s)), f"{name}: no result")
+        self.assertTrue(
+            self.client.wait_for_result(rospy.Duration(timeout_s)), f"{name}: no result"
+        )
         return self.client.get_state(), self.client.get_result()
 
     def rest_pose(self) -> dict:
         rest = rospy.get_param("/play_motion/motions/rest")
-        return dict(zip(rest["joints"], rest["points"][-1]["positions"]))
+        return dict(zip(rest["joints"], rest["points"][-1]["positions"], strict=True))
 
     def at_pose(self, pose: dict, tolerance: float = 0.05) -> bool:
         state = self.rec.latest()
@@ -67,7 +75,9 @@ class GestureServerTest(unittest.TestCase):
             if (state, result.error_code) != (GoalStatus.SUCCEEDED, GestureResult.SUCCEEDED):
                 failures.append(f"{name}: {result.error_code} {result.message}")
                 continue
-            goal = dict(zip(motions[name]["joints"], motions[name]["points"][-1]["positions"]))
+            goal = dict(
+                zip(motions[name]["joints"], motions[name]["points"][-1]["positions"], strict=True)
+            )
             if not self.at_pose(goal):
                 failures.append(f"{name}: joints not at the last point: {self.rec.latest()}")
             error, where = self.rec.worst_tracking_error(since, self.rec.mark())
@@ -88,8 +98,9 @@ class GestureServerTest(unittest.TestCase):
         self.assertIn("unknown motion 'no_such_gesture'", self.play("no_such_gesture")[1].message)
 
     def test_bad_targets_abort_and_the_server_keeps_going(self) -> None:
-        _, result = self.play("point_left", target_type=GestureGoal.TARGET_PERSON,
-                              target_id="nobody")
+        _, result = self.play(
+            "point_left", target_type=GestureGoal.TARGET_PERSON, target_id="nobody"
+        )
         self.assertEqual(result.error_code, GestureResult.OTHER_ERROR)
         self.assertIn("unknown target person 'nobody'", result.message)
         nan = PointStamped()
@@ -104,21 +115,33 @@ class GestureServerTest(unittest.TestCase):
         self.assertEqual(result.error_code, GestureResult.SUCCEEDED, result.message)
 
     def test_invalid_motion_added_at_run_time_names_joint_and_point(self) -> None:
-        rospy.set_param("/play_motion/motions/too_fast", {
-            "joints": ["head_1_joint"],
-            "points": [{"time_from_start": 0.0, "positions": [0.0]},
-                       {"time_from_start": 0.1, "positions": [1.0]}]})
+        rospy.set_param(
+            "/play_motion/motions/too_fast",
+            {
+                "joints": ["head_1_joint"],
+                "points": [
+                    {"time_from_start": 0.0, "positions": [0.0]},
+                    {"time_from_start": 0.1, "positions": [1.0]},
+                ],
+            },
+        )
         state, result = self.play("too_fast")
         self.assertEqual(state, GoalStatus.ABORTED)
         self.assertEqual(result.error_code, GestureResult.TRAJECTORY_ERROR)
         self.assertIn("motion 'too_fast', joint 'head_1_joint', point 2", result.message)
 
     def test_motion_added_at_run_time_plays(self) -> None:
-        rospy.set_param("/play_motion/motions/test_tilt", {
-            "joints": ["head_2_joint"],
-            "points": [{"time_from_start": 0.0, "positions": [0.2]},
-                       {"time_from_start": 0.5, "positions": [0.0]}],
-            "meta": {"name": "Tilt", "usage": "Test", "description": "added by the test"}})
+        rospy.set_param(
+            "/play_motion/motions/test_tilt",
+            {
+                "joints": ["head_2_joint"],
+                "points": [
+                    {"time_from_start": 0.0, "positions": [0.2]},
+                    {"time_from_start": 0.5, "positions": [0.0]},
+                ],
+                "meta": {"name": "Tilt", "usage": "Test", "description": "added by the test"},
+            },
+        )
         state, result = self.play("test_tilt")
         self.assertEqual(result.error_code, GestureResult.SUCCEEDED, result.message)
 
@@ -135,8 +158,9 @@ class GestureServerTest(unittest.TestCase):
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
         self.assertIn("preempted by 'nod'", self.client.get_result().message)
         self.assertTrue(other.wait_for_result(rospy.Duration(20.0)))
-        self.assertEqual(other.get_result().error_code, GestureResult.SUCCEEDED,
-                         other.get_result().message)
+        self.assertEqual(
+            other.get_result().error_code, GestureResult.SUCCEEDED, other.get_result().message
+        )
 
     def test_cancel_returns_the_arms_to_rest(self) -> None:
         self.client.send_goal(GestureGoal(name="handshake_right"))
@@ -166,9 +190,17 @@ class GestureServerTest(unittest.TestCase):
         wait_for(lambda: hold.get_num_connections() > 0, 5.0, "head controller subscribed")
         here = [self.rec.position("head_1_joint"), 0.3]  # nod ends at tilt 0: held away from it
         self.client.send_goal(GestureGoal(name="nod"))
-        timer = rospy.Timer(rospy.Duration(0.05), lambda _: hold.publish(JointTrajectory(
-            joint_names=["head_1_joint", "head_2_joint"],
-            points=[JointTrajectoryPoint(positions=here, time_from_start=rospy.Duration(0.2))])))
+        timer = rospy.Timer(
+            rospy.Duration(0.05),
+            lambda _: hold.publish(
+                JointTrajectory(
+                    joint_names=["head_1_joint", "head_2_joint"],
+                    points=[
+                        JointTrajectoryPoint(positions=here, time_from_start=rospy.Duration(0.2))
+                    ],
+                )
+            ),
+        )
         try:
             self.assertTrue(self.client.wait_for_result(rospy.Duration(15.0)))
         finally:
@@ -181,8 +213,11 @@ class GestureServerTest(unittest.TestCase):
     # --- pointing --------------------------------------------------------------------------
 
     def test_pointing_at_a_person_turns_the_head_toward_them(self) -> None:
-        tf = wait_for(lambda: self.tf.lookup_transform("base_footprint", f"person_{PERSON}",
-                                                       rospy.Time(0)), 10.0, "person frame")
+        tf = wait_for(
+            lambda: self.tf.lookup_transform("base_footprint", f"person_{PERSON}", rospy.Time(0)),
+            10.0,
+            "person frame",
+        )
         x, y = tf.transform.translation.x, tf.transform.translation.y
         pan = RobotModel.from_urdf(rospy.get_param("/robot_description")).joint("head_1_joint")
         expected = pan.clamp(math.atan2(y, x))
@@ -190,10 +225,14 @@ class GestureServerTest(unittest.TestCase):
         del self.looks[:]
         # point_right looks to the right (-0.52 rad) by itself: with a target on the left, the
         # head must turn left instead
-        self.client.send_goal(GestureGoal(name="point_right",
-                                          target_type=GestureGoal.TARGET_PERSON, target_id=PERSON))
-        wait_for(lambda: abs(self.rec.position("head_1_joint") - expected) < 0.06, 10.0,
-                 f"head pan near {expected:.2f} rad")
+        self.client.send_goal(
+            GestureGoal(name="point_right", target_type=GestureGoal.TARGET_PERSON, target_id=PERSON)
+        )
+        wait_for(
+            lambda: abs(self.rec.position("head_1_joint") - expected) < 0.06,
+            10.0,
+            f"head pan near {expected:.2f} rad",
+        )
         self.assertTrue(self.client.wait_for_result(rospy.Duration(20.0)))
         self.assertEqual(self.client.get_result().error_code, GestureResult.SUCCEEDED)
         look = wait_for(lambda: self.looks[-1] if self.looks else None, 2.0, "/robot_face/look_at")
@@ -217,8 +256,11 @@ class GestureServerTest(unittest.TestCase):
     def test_play_motion_alias(self) -> None:
         self.alias.send_goal(PlayMotionGoal(motion_name="nod", skip_planning=True, priority=0))
         self.assertTrue(self.alias.wait_for_result(rospy.Duration(20.0)))
-        self.assertEqual(self.alias.get_result().error_code, PlayMotionResult.SUCCEEDED,
-                         self.alias.get_result().error_string)
+        self.assertEqual(
+            self.alias.get_result().error_code,
+            PlayMotionResult.SUCCEEDED,
+            self.alias.get_result().error_string,
+        )
         self.alias.send_goal(PlayMotionGoal(motion_name="unknown_motion"))
         self.assertTrue(self.alias.wait_for_result(rospy.Duration(5.0)))
         self.assertEqual(self.alias.get_result().error_code, PlayMotionResult.MOTION_NOT_FOUND)

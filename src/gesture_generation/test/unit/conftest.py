@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from spring_common.robot_model import RobotModel
 
 WORKSPACE = Path(__file__).resolve().parents[4]

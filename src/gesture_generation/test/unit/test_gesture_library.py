@@ -6,13 +6,24 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from gesture_generation.library import LIBRARY_PATH
 from gesture_generation.motions import load_motions_file, validate_all, validate_motion
 from gesture_generation.planning import plan_motion
 
-REQUIRED = ["wave", "bow", "nod", "handshake_right", "handshake_left", "point_right",
-            "point_left", "look_around", "alive_1", "alive_2", "alive_3", "rest"]
+REQUIRED = [
+    "wave",
+    "bow",
+    "nod",
+    "handshake_right",
+    "handshake_left",
+    "point_right",
+    "point_left",
+    "look_around",
+    "alive_1",
+    "alive_2",
+    "alive_3",
+    "rest",
+]
 WORKSPACE = Path(__file__).resolve().parents[4]
 # PAL's own ARI v2 motions: shared test data next to the workspace (never copied in).
 PAL_MOTIONS = WORKSPACE.parent / "shared" / "data" / "pal_ari" / "ari_v2_motions.yaml"
@@ -56,8 +67,19 @@ def test_pointing_motions_turn_the_head_toward_their_side() -> None:
 
 def test_pal_ari_v2_motions_load_as_they_are_and_validate(model) -> None:
     motions = load_motions_file(PAL_MOTIONS)
-    for name in ("bow", "wave", "nod", "look_around", "show_left", "show_right", "shake_left",
-                 "shake_right", "head_down", "head_up", *(f"alive_{k}" for k in range(1, 8))):
+    for name in (
+        "bow",
+        "wave",
+        "nod",
+        "look_around",
+        "show_left",
+        "show_right",
+        "shake_left",
+        "shake_right",
+        "head_down",
+        "head_up",
+        *(f"alive_{k}" for k in range(1, 8)),
+    ):
         assert name in motions
     assert validate_all(motions, model) == {}
     # joint order differs between motions (shake_left starts with the right arm): kept as written

@@ -4,22 +4,37 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from gesture_generation.motions import MotionError, parse_motion
 from gesture_generation.planning import (
-    State, Tracker, TrackingTolerances, plan_motion, pose_motion, waypoint_velocities)
+    State,
+    Tracker,
+    TrackingTolerances,
+    plan_motion,
+    pose_motion,
+    waypoint_velocities,
+)
 
-NOD = parse_motion("nod", {
-    "joints": ["head_1_joint", "head_2_joint"],
-    "points": [{"time_from_start": 0.0, "positions": [0.0, 0.0]},
-               {"time_from_start": 1.0, "positions": [0.0, 0.3]},
-               {"time_from_start": 2.0, "positions": [0.0, 0.0]}],
-})
+NOD = parse_motion(
+    "nod",
+    {
+        "joints": ["head_1_joint", "head_2_joint"],
+        "points": [
+            {"time_from_start": 0.0, "positions": [0.0, 0.0]},
+            {"time_from_start": 1.0, "positions": [0.0, 0.3]},
+            {"time_from_start": 2.0, "positions": [0.0, 0.0]},
+        ],
+    },
+)
 
 
 def test_approach_time_from_distance_and_speed(model) -> None:
-    plan = plan_motion(NOD, {"head_1_joint": 1.0, "head_2_joint": 0.0}, model,
-                       approach_speed_radps=0.5, approach_min_s=0.5)
+    plan = plan_motion(
+        NOD,
+        {"head_1_joint": 1.0, "head_2_joint": 0.0},
+        model,
+        approach_speed_radps=0.5,
+        approach_min_s=0.5,
+    )
     assert plan.approach_s == pytest.approx(2.0)  # 1 rad at 0.5 rad/s
     np.testing.assert_allclose(plan.times, [0.0, 2.0, 3.0, 4.0])
     np.testing.assert_allclose(plan.positions[0], [1.0, 0.0])
@@ -29,14 +44,15 @@ def test_approach_time_from_distance_and_speed(model) -> None:
 
 
 def test_already_there_still_takes_the_minimum_approach(model) -> None:
-    plan = plan_motion(NOD, {"head_1_joint": 0.0, "head_2_joint": 0.0}, model,
-                       approach_min_s=0.5)
+    plan = plan_motion(NOD, {"head_1_joint": 0.0, "head_2_joint": 0.0}, model, approach_min_s=0.5)
     assert plan.approach_s == pytest.approx(0.5)
 
 
 def test_late_first_point_keeps_its_time_unless_too_fast(model) -> None:
-    late = parse_motion("late", {"joints": ["head_1_joint"],
-                                 "points": [{"time_from_start": 0.75, "positions": [0.3]}]})
+    late = parse_motion(
+        "late",
+        {"joints": ["head_1_joint"], "points": [{"time_from_start": 0.75, "positions": [0.3]}]},
+    )
     assert plan_motion(late, {"head_1_joint": 0.0}, model).approach_s == pytest.approx(0.75)
     # 2.4 rad in 0.75 s would need 3.2 rad/s > 3.0: the approach takes longer
     far = plan_motion(late, {"head_1_joint": -1.3 - 0.8}, model)

@@ -6,15 +6,16 @@ import math
 
 import numpy as np
 import pytest
-
-from gesture_generation.config import GestureConfig
 from gesture_generation.library import LIBRARY_PATH
 from gesture_generation.motions import load_motions_file, validate_motion
 from gesture_generation.pointing import aim_chain, chain_joints, pointing_motion
 
+from gesture_generation.config import GestureConfig
 
-@pytest.mark.parametrize("target", [(2.0, 0.0, 1.4), (1.0, -2.0, 1.2), (1.0, 2.0, 1.2),
-                                    (2.0, 0.5, 0.8)])
+
+@pytest.mark.parametrize(
+    "target", [(2.0, 0.0, 1.4), (1.0, -2.0, 1.2), (1.0, 2.0, 1.2), (2.0, 0.5, 0.8)]
+)
 def test_head_looks_at_reachable_targets(model, target) -> None:
     aim = aim_chain(model, "base_footprint", "sellion_link", np.array(target))
     assert aim.error_rad < 0.05
@@ -30,11 +31,14 @@ def test_head_behind_is_clamped_to_the_limit(model) -> None:
     assert aim.error_rad > 0.5
 
 
-@pytest.mark.parametrize("side, target", [("right", (2.0, -1.0, 1.2)), ("left", (2.0, 1.0, 1.2)),
-                                          ("right", (2.0, 0.0, 1.0))])
+@pytest.mark.parametrize(
+    "side, target",
+    [("right", (2.0, -1.0, 1.2)), ("left", (2.0, 1.0, 1.2)), ("right", (2.0, 0.0, 1.0))],
+)
 def test_arm_points_at_targets_within_limits(model, side, target) -> None:
-    aim = aim_chain(model, "base_footprint", f"hand_{side}_link", np.array(target),
-                    "from_root_joint")
+    aim = aim_chain(
+        model, "base_footprint", f"hand_{side}_link", np.array(target), "from_root_joint"
+    )
     assert set(aim.positions) == set(chain_joints(model, "base_footprint", f"hand_{side}_link"))
     assert aim.error_rad < 0.3
     for name, value in aim.positions.items():

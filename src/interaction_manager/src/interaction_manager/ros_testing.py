@@ -1,0 +1,138 @@
+"""Helpers of the full-stack tests (tests/test_interaction_*.py): the manager's services, the
+topics a test watches, and the behaviour launch files of the stack.
+
+``behaviour_launches()`` reads spring_bringup's stack.launch, so that the tests start the same
+behaviour servers as the real stack (whatever has landed there), on their own world.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import threading
+from pathlib import Path
+
+import rospy
+from actionlib_msgs.msg import GoalStatusArray
+from nav_msgs.msg import Odometry
+from spring_common.testing import ConditionTimeout, wait_for
+
+from spring_nvb_msgs.msg import PlanStatus, RobotSpeech, SocialState
+from spring_nvb_msgs.srv import GetPlanStatus, ListPlans, StartPlan, StopPlan
+
+NS = "/interaction_manager"
+_INCLUDE = re.compile(r'<include\s+file="\$\(find (\w+)\)/launch/([\w.]+\.launch)"')
+
+
+def behaviour_launches(stack_launch: str | Path) -> list[tuple[str, str]]:
+    """(package, launch file) of each behaviour server stack.launch includes: everything but
+    the robot (spring_bringup) and the interaction manager itself."""
+    found = _INCLUDE.findall(Path(stack_launch).read_text())
+    return [(pkg, f) for pkg, f in found if pkg not in ("spring_bringup", "interaction_manager")]
+
+
+class ManagerClient:
+    """The interaction manager's services, and the state a test watches, with a lock."""
+
+    def __init__(self, timeout_s: float = 90.0) -> None:
+        for name in ("list_plans", "start_plan", "stop_plan", "get_status"):
+            rospy.wait_for_service(f"{NS}/{name}", timeout=timeout_s)
+        self.list = rospy.ServiceProxy(f"{NS}/list_plans", ListPlans)
+        self._start = rospy.ServiceProxy(f"{NS}/start_plan", StartPlan)
+        self._stop = rospy.ServiceProxy(f"{NS}/stop_plan", StopPlan)
+        self._status = rospy.ServiceProxy(f"{NS}/get_status", GetPlanStatus)
+        self._lock = threading.Lock()
+        self.odom: Odometry | None = None
+        self.speech: list[RobotSpeech] = []
+        self.nav_status: GoalStatusArray | None = None
+        self.social: SocialState | None = None
+        self.min_distance: dict[str, float] = {}  # person -> smallest perceived distance (m)
+        self._subs = [
+            rospy.Subscriber("/odom", Odometry, self._on_odom, queue_size=1),
+            rospy.Subscriber(f"{NS}/robot_speech", RobotSpeech, self._on_speech, queue_size=20),
+            rospy.Subscriber(
+                "/behaviour/navigate/status", GoalStatusArray, self._on_nav, queue_size=5
+            ),
+            rospy.Subscriber(f"{NS}/social_state", SocialState, self._on_social, queue_size=5),
+        ]
+
+    def close(self) -> None:
+        for sub in self._subs:
+            sub.unregister()
+
+    # -- topics -------------------------------------------------------------------------------
+    def _on_odom(self, msg: Odometry) -> None:
+        with self._lock:
+            self.odom = msg
+
+    def _on_speech(self, msg: RobotSpeech) -> None:
+        with self._lock:
+            self.speech.append(msg)
+
+    def _on_nav(self, msg: GoalStatusArray) -> None:
+        with self._lock:
+            self.nav_status = msg
+
+    def _on_social(self, msg: SocialState) -> None:
+        with self._lock:
+            self.social = msg
+            for p in msg.persons:
+                if math.isfinite(p.distance):
+                    self.min_distance[p.id] = min(self.min_distance.get(p.id, math.inf), p.distance)
+
+    def speed(self) -> float:
+        """The base's speed from /odom: |v| + |w| (m/s + rad/s); inf before any odometry."""
+        with self._lock:
+            if self.odom is None:
+                return math.inf
+            t = self.odom.twist.twist
+            return abs(t.linear.x) + abs(t.angular.z)
+
+    def person(self, pid: str):  # noqa: ANN201 - spring_nvb_msgs/PersonState or None
+        with self._lock:
+            people = self.social.persons if self.social else []
+        return next((p for p in people if p.id == pid), None)
+
+    def nav_goal_states(self) -> list[int]:
+        with self._lock:
+            return [s.status for s in self.nav_status.status_list] if self.nav_status else []
+
+    def said(self, text: str) -> list[RobotSpeech]:
+        with self._lock:
+            return [m for m in self.speech if m.text == text]
+
+    # -- services ------------------------------------------------------------------------------
+    def start(self, name: str, **args: object) -> str:
+        r = self._start(name, [f"{k}={v}" for k, v in args.items()])
+        assert r.success, f"start {name}: {r.message}"
+        return r.message
+
+    def stop(self, name: str) -> str:
+        r = self._stop(name)
+        assert r.success, f"stop {name}: {r.message}"
+        return r.message
+
+    def plan(self, name: str) -> PlanStatus:
+        r = self._status(name)
+        assert r.success, r.message
+        return r.plans[0]
+
+    def missing(self, name: str) -> str:
+        listed = self.list()
+        return listed.missing_capabilities[listed.names.index(name)]
+
+    def wait_ended(self, name: str, timeout_s: float) -> PlanStatus:
+        """The plan's status once it is no longer running; AssertionError naming where it is
+        after timeout_s."""
+        try:
+            return wait_for(
+                lambda: (p := self.plan(name)).state not in ("running", "idle") and p,
+                timeout_s,
+                f"plan {name} to end",
+                period_s=0.2,
+            )
+        except ConditionTimeout as err:
+            p = self.plan(name)
+            raise AssertionError(
+                f"{err}; it is {p.state}: {p.explanation} (marking {list(p.marked_places)})"
+            ) from None

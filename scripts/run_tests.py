@@ -95,7 +95,8 @@ def run_rostest(test_file: Path, tally: Tally) -> None:
     counted = 0
     for xml in sorted(out_dir.rglob("rosunit-*.xml")):
         counted += tally.add_junit(xml, label)
-    print(f"--- {label}: exit {rc}, {counted} test cases, {time.monotonic() - start:.0f} s", flush=True)
+    took = time.monotonic() - start
+    print(f"--- {label}: exit {rc}, {counted} test cases, {took:.0f} s", flush=True)
     if rc is None:
         tally.fail(f"{label}: timed out after {ROSTEST_TIMEOUT_S} s")
     elif rc != 0 and counted == 0:
@@ -121,7 +122,8 @@ def main() -> int:
     stack = selected(sorted(ROOT.glob("tests/test_*.py")), args.filters)
     run_pytest(stack, RESULTS / "pytest-stack.xml", tally, "stack")
 
-    print(f"\n=== {time.monotonic() - started:.0f} s in all; results in {RESULTS.relative_to(ROOT)}/")
+    took = time.monotonic() - started
+    print(f"\n=== {took:.0f} s in all; results in {RESULTS.relative_to(ROOT)}/")
     for name in tally.failures:
         print(f"FAILED {name}")
     if tally.passed + tally.failed == 0:

@@ -1,1 +1,4 @@
-"""A fake ARI: base and joint kinematics, eyes, occupancy grids and simulated people (ROS4HRI), standing in for the robot and its perception."""
+"""A fake ARI standing in for the robot and its perception.
+
+Base and joint kinematics, eyes, occupancy grids and simulated people (ROS4HRI).
+"""

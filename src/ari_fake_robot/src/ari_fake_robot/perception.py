@@ -2,7 +2,8 @@
 
 A person is detected when within [range_min_m, range_max_m] of the head camera, within its
 horizontal field of view and (given the world's occupancy grid) not hidden behind a wall or
-furniture, unless a random dropout (probability `dropout_prob` per cycle) hides them. Detections carry optional Gaussian noise on position and heading. Detections feed tracks:
+furniture, unless a random dropout (probability `dropout_prob` per cycle) hides them.
+Detections carry optional Gaussian noise on position and heading. Detections feed tracks:
 
 - a track keeps its ids (person id = the world's id, recognised; body/face/voice ids = per track)
   while detections keep coming, and coasts on its last detection through gaps shorter than
@@ -18,7 +19,6 @@ Example:
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from typing import Any

@@ -29,13 +29,13 @@ from collections.abc import Iterable, Mapping, Sequence
 import rospy
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
-from hri_msgs.msg import BodyPosture, Group, IdsList, LiveSpeech
 from spring_common.people import Posture
 from std_msgs.msg import Bool, Float32, Header, String
 
 from ari_fake_robot.people_params import PublisherParams
 from ari_fake_robot.people_sim import Utterance
 from ari_fake_robot.perception import Observation
+from hri_msgs.msg import BodyPosture, Group, IdsList, LiveSpeech
 
 
 class _Track:

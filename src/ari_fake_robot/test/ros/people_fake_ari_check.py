@@ -8,11 +8,12 @@ import unittest
 import rospy
 import rostest
 import tf2_ros
-from hri_msgs.msg import IdsList
 from spring_common.ros_people import PeopleListener
 from spring_common.testing import wait_for
 from spring_common.world import load_world
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from hri_msgs.msg import IdsList
 
 T = 20.0  # timeout of every wait (s)
 

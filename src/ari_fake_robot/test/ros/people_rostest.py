@@ -9,6 +9,11 @@ import unittest
 import rospy
 import rostest
 import tf2_ros
+from spring_common.people import Engagement, Posture
+from spring_common.ros_people import PeopleListener
+from spring_common.testing import wait_for
+from std_msgs.msg import Bool, Float32, String
+
 from hri_msgs.msg import (
     BodyPosture,
     EngagementLevel,
@@ -18,10 +23,6 @@ from hri_msgs.msg import (
     IdsMatch,
     LiveSpeech,
 )
-from spring_common.people import Engagement, Posture
-from spring_common.ros_people import PeopleListener
-from spring_common.testing import wait_for
-from std_msgs.msg import Bool, Float32, String
 
 # upstream hri_msgs 0.9.0 (../shared/ros-on-debian.md)
 MD5 = {IdsList: "84a63f55b5676f78b625e8a8bb809fe5", Group: "76be953e6ddf78f60b879c220d0a3c32",

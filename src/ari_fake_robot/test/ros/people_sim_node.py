@@ -9,12 +9,11 @@ origin), ~robot_radius_m (0.3), ~rate_hz (20), ~seed (0), /humans/reference_fram
 
 import numpy as np
 import rospy
-from spring_common.world import load_world
-
 from ari_fake_robot.people_params import PeopleConfig
 from ari_fake_robot.people_sim import PeopleSimulation
 from ari_fake_robot.perception import Perception
 from ari_fake_robot.ros_people_publisher import PeoplePublisher
+from spring_common.world import load_world
 
 
 def main() -> None:

@@ -4,11 +4,10 @@ import math
 
 import numpy as np
 import pytest
-from spring_common.people import Posture
-from spring_common.world import World
-
 from ari_fake_robot.people_params import PeopleConfig, PeopleSimParams
 from ari_fake_robot.people_sim import PeopleSimulation
+from spring_common.people import Posture
+from spring_common.world import World
 
 DT = 0.05
 

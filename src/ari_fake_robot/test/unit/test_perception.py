@@ -4,11 +4,10 @@ import math
 
 import numpy as np
 import pytest
-from spring_common.people import Posture
-
 from ari_fake_robot.people_params import PerceptionParams
 from ari_fake_robot.people_sim import PersonState
 from ari_fake_robot.perception import Perception
+from spring_common.people import Posture
 
 CAM = (0.0, 0.0, 0.0)  # at the origin, looking along +x
 

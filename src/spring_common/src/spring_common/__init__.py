@@ -1,1 +1,5 @@
-"""Shared Python library of the workspace: robot model from the robot description, validated configuration, ROS4HRI people listener, test helpers."""
+"""Shared Python library of the workspace.
+
+Robot model from the robot description, validated configuration, ROS4HRI people listener,
+test helpers.
+"""

@@ -196,7 +196,8 @@ class BaseLimits:
             )
         except (KeyError, TypeError) as err:
             raise RobotModelError(
-                f"/mobile_base_controller parameters lack {err}; see spring_bringup/config/robot/base.yaml"
+                f"/mobile_base_controller parameters lack {err}; "
+                "see spring_bringup/config/robot/base.yaml"
             ) from err
 
     def clamp(self, linear_mps: float, angular_radps: float) -> tuple[float, float]:
@@ -253,8 +254,9 @@ def _parse_joint(element: ET.Element) -> Joint:
     if not name or not typ or parent is None or child is None:
         raise RobotModelError(f"joint '{name}' needs a name, a type, a parent and a child")
     origin = element.find("origin")
-    xyz = _floats(origin.get("xyz") if origin is not None else None, (0, 0, 0), f"{name} origin xyz")
-    rpy = _floats(origin.get("rpy") if origin is not None else None, (0, 0, 0), f"{name} origin rpy")
+    attr = origin.get if origin is not None else (lambda _key: None)
+    xyz = _floats(attr("xyz"), (0, 0, 0), f"{name} origin xyz")
+    rpy = _floats(attr("rpy"), (0, 0, 0), f"{name} origin rpy")
     axis_el = element.find("axis")
     axis = _floats(axis_el.get("xyz") if axis_el is not None else None, (1, 0, 0), f"{name} axis")
     limit = element.find("limit")

@@ -47,9 +47,9 @@ from dataclasses import replace
 
 import rospy
 import tf2_ros
-from hri_msgs.msg import BodyPosture, EngagementLevel, Group, IdsList, LiveSpeech
 from std_msgs.msg import Bool, Float32, String
 
+from hri_msgs.msg import BodyPosture, EngagementLevel, Group, IdsList, LiveSpeech
 from spring_common.people import ConstantVelocityEstimator, Engagement, Posture, TrackedPerson
 
 _ID_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")

@@ -12,7 +12,8 @@ def load_robot_model(param: str = "/robot_description") -> RobotModel:
     deadline = rospy.Time.now() + rospy.Duration(10.0)
     while not rospy.has_param(param):
         if rospy.is_shutdown() or rospy.Time.now() > deadline:
-            raise RuntimeError(f"no robot description at {param}: start spring_bringup's robot.launch")
+            raise RuntimeError(f"no robot description at {param}: "
+                               "start spring_bringup's robot.launch")
         rospy.sleep(0.1)
     return RobotModel.from_urdf(rospy.get_param(param))
 

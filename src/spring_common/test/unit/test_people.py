@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-
 from spring_common.people import (
     ConstantVelocityEstimator,
     Engagement,

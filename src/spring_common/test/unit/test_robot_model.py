@@ -6,7 +6,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-
 from spring_common.robot_model import BaseLimits, Frames, RobotModel, RobotModelError
 
 BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
@@ -43,7 +42,8 @@ def test_clamp_and_unknown_joint(model):
 
 def test_forward_kinematics_pan_turns_the_camera(model):
     ahead = model.transform("base_footprint", "head_front_camera_link")[:3, 3]
-    left = model.transform("base_footprint", "head_front_camera_link", {"head_1_joint": math.pi / 2})
+    left = model.transform("base_footprint", "head_front_camera_link",
+                           {"head_1_joint": math.pi / 2})
     assert ahead[0] > 0 and abs(ahead[1]) < 1e-9
     assert left[1, 3] > 0 and abs(left[0, 3]) < 1e-9
     # positive tilt looks down: the camera's x axis points below the horizon
@@ -53,7 +53,8 @@ def test_forward_kinematics_pan_turns_the_camera(model):
 
 
 def test_base_limits_from_shipped_yaml():
-    limits = BaseLimits.from_params(yaml.safe_load((BRINGUP / "config/robot/base.yaml").read_text()))
+    base_yaml = (BRINGUP / "config/robot/base.yaml").read_text()
+    limits = BaseLimits.from_params(yaml.safe_load(base_yaml))
     assert limits.max_linear_mps == 1.0 and limits.min_linear_mps == -0.2
     assert math.degrees(limits.max_angular_radps) == pytest.approx(120, abs=0.01)
     assert limits.clamp(3.0, -9.0) == (1.0, -limits.max_angular_radps)

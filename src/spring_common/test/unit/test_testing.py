@@ -1,7 +1,6 @@
 """wait_for returns the condition's value, and its timeout names what it waited for."""
 
 import pytest
-
 from spring_common.testing import ConditionTimeout, wait_for
 
 

@@ -7,6 +7,7 @@ for the eyes, and every /head_controller/command for the limits of the robot des
 """
 
 import math
+import subprocess
 import threading
 import unittest
 
@@ -282,6 +283,22 @@ class GazeOnFakeAri(unittest.TestCase):
                         f"error up to {max(settled) / DEG:.1f} deg: {trace}")
         self.assertLess(float(np.median(settled)), 3 * DEG, trace)
         self.assertGreater(max(pans) - min(pans), 15 * DEG)  # the head counter-turned
+
+    def test_09_command_line(self):
+        def cli(*args):
+            return subprocess.run(["rosrun", "gaze_control", "look_at.py", *args], timeout=60,
+                                  capture_output=True, text=True)
+
+        ok = cli("--point", "2.0", "0.5", "1.4", "--timeout", "5")
+        self.assertEqual(ok.returncode, 0, ok.stdout + ok.stderr)
+        self.assertIn("result: SUCCEEDED: looking at point (2.00, 0.50, 1.40)", ok.stdout)
+        self.assertIn("feedback: pan error", ok.stdout)
+        bad = cli("--person", "nobody")
+        self.assertEqual(bad.returncode, 1, bad.stdout + bad.stderr)
+        self.assertIn("result: INVALID_GOAL: unknown person id 'nobody'", bad.stdout)
+        usage = cli("--point", "1", "2")
+        self.assertEqual(usage.returncode, 2)
+        self.assertIn("--point: expected 3 arguments", usage.stderr)
 
     def test_99_head_commands_never_exceed_the_limits(self):
         commands = self.commands.all()

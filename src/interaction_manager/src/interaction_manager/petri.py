@@ -1,6 +1,6 @@
 """Petri-net plans: the file format, its validation, and the net's structure.
 
-A plan is a place/transition net in YAML (see ``plans/README.md`` for the full format):
+A plan is a place/transition net in YAML (the package README has the full format):
 
 ```yaml
 name: approach_and_greet

@@ -5,7 +5,7 @@
     rosrun interaction_manager plans.py start approach_and_greet target=p7 timeout_s=30
     rosrun interaction_manager plans.py stop approach_and_greet
     rosrun interaction_manager plans.py status [NAME]
-    rosrun interaction_manager plans.py send guide follow_distance_m=4.0 [--event NAME --data k=v ...]
+    rosrun interaction_manager plans.py send guide follow_distance_m=4.0 [--event E --data k=v]
 
 Exits 0 on success, 1 when the manager refuses (the reason is printed), 2 on a usage error or
 when the manager is not running.

@@ -2,9 +2,9 @@
 # An open room; the robot starts at the origin facing +x.
 #   p1 stands 4 m ahead, facing the robot: the one approached, greeted, and approached then
 #      stopped (farther than 2.5 m: never "wants to interact" by itself).
-#   p2 comes and goes: present for 9 s of every 20 s (t = 10, 30, 50, ...), 5 m away at the
-#      right edge of the camera view: a test starts approaching them as they arrive, and they
-#      leave before the robot gets there.
+#   p2 comes and goes: present for 4 s of every 15 s (t = 10, 25, 40, ...), 5.9 m away ahead
+#      right: a test starts approaching them as they arrive, and they leave before the robot
+#      can get there (4.8 m to go: more than 4 s from rest at ARI's 1 m/s and 1 m/s^2).
 name: interaction_stack_test
 bounds: [-3.0, -4.0, 8.0, 4.0]
 walls:
@@ -17,46 +17,66 @@ people:
   - id: p1
     pose: [4.0, 0.5, 3.0172]
   - id: p2
-    pose: [5.0, -2.2, 2.7273]
+    pose: [5.6, -1.8, 2.8306]
     present: false
 events:
   - {t: 10.0, type: arrive, person: p2}
-  - {t: 19.0, type: leave, person: p2}
-  - {t: 30.0, type: arrive, person: p2}
-  - {t: 39.0, type: leave, person: p2}
-  - {t: 50.0, type: arrive, person: p2}
+  - {t: 14.0, type: leave, person: p2}
+  - {t: 25.0, type: arrive, person: p2}
+  - {t: 29.0, type: leave, person: p2}
+  - {t: 40.0, type: arrive, person: p2}
+  - {t: 44.0, type: leave, person: p2}
+  - {t: 55.0, type: arrive, person: p2}
   - {t: 59.0, type: leave, person: p2}
   - {t: 70.0, type: arrive, person: p2}
-  - {t: 79.0, type: leave, person: p2}
-  - {t: 90.0, type: arrive, person: p2}
-  - {t: 99.0, type: leave, person: p2}
-  - {t: 110.0, type: arrive, person: p2}
+  - {t: 74.0, type: leave, person: p2}
+  - {t: 85.0, type: arrive, person: p2}
+  - {t: 89.0, type: leave, person: p2}
+  - {t: 100.0, type: arrive, person: p2}
+  - {t: 104.0, type: leave, person: p2}
+  - {t: 115.0, type: arrive, person: p2}
   - {t: 119.0, type: leave, person: p2}
   - {t: 130.0, type: arrive, person: p2}
-  - {t: 139.0, type: leave, person: p2}
-  - {t: 150.0, type: arrive, person: p2}
-  - {t: 159.0, type: leave, person: p2}
-  - {t: 170.0, type: arrive, person: p2}
+  - {t: 134.0, type: leave, person: p2}
+  - {t: 145.0, type: arrive, person: p2}
+  - {t: 149.0, type: leave, person: p2}
+  - {t: 160.0, type: arrive, person: p2}
+  - {t: 164.0, type: leave, person: p2}
+  - {t: 175.0, type: arrive, person: p2}
   - {t: 179.0, type: leave, person: p2}
   - {t: 190.0, type: arrive, person: p2}
-  - {t: 199.0, type: leave, person: p2}
-  - {t: 210.0, type: arrive, person: p2}
-  - {t: 219.0, type: leave, person: p2}
-  - {t: 230.0, type: arrive, person: p2}
+  - {t: 194.0, type: leave, person: p2}
+  - {t: 205.0, type: arrive, person: p2}
+  - {t: 209.0, type: leave, person: p2}
+  - {t: 220.0, type: arrive, person: p2}
+  - {t: 224.0, type: leave, person: p2}
+  - {t: 235.0, type: arrive, person: p2}
   - {t: 239.0, type: leave, person: p2}
   - {t: 250.0, type: arrive, person: p2}
-  - {t: 259.0, type: leave, person: p2}
-  - {t: 270.0, type: arrive, person: p2}
-  - {t: 279.0, type: leave, person: p2}
-  - {t: 290.0, type: arrive, person: p2}
+  - {t: 254.0, type: leave, person: p2}
+  - {t: 265.0, type: arrive, person: p2}
+  - {t: 269.0, type: leave, person: p2}
+  - {t: 280.0, type: arrive, person: p2}
+  - {t: 284.0, type: leave, person: p2}
+  - {t: 295.0, type: arrive, person: p2}
   - {t: 299.0, type: leave, person: p2}
   - {t: 310.0, type: arrive, person: p2}
-  - {t: 319.0, type: leave, person: p2}
-  - {t: 330.0, type: arrive, person: p2}
-  - {t: 339.0, type: leave, person: p2}
-  - {t: 350.0, type: arrive, person: p2}
+  - {t: 314.0, type: leave, person: p2}
+  - {t: 325.0, type: arrive, person: p2}
+  - {t: 329.0, type: leave, person: p2}
+  - {t: 340.0, type: arrive, person: p2}
+  - {t: 344.0, type: leave, person: p2}
+  - {t: 355.0, type: arrive, person: p2}
   - {t: 359.0, type: leave, person: p2}
   - {t: 370.0, type: arrive, person: p2}
-  - {t: 379.0, type: leave, person: p2}
-  - {t: 390.0, type: arrive, person: p2}
-  - {t: 399.0, type: leave, person: p2}
+  - {t: 374.0, type: leave, person: p2}
+  - {t: 385.0, type: arrive, person: p2}
+  - {t: 389.0, type: leave, person: p2}
+  - {t: 400.0, type: arrive, person: p2}
+  - {t: 404.0, type: leave, person: p2}
+  - {t: 415.0, type: arrive, person: p2}
+  - {t: 419.0, type: leave, person: p2}
+  - {t: 430.0, type: arrive, person: p2}
+  - {t: 434.0, type: leave, person: p2}
+  - {t: 445.0, type: arrive, person: p2}
+  - {t: 449.0, type: leave, person: p2}

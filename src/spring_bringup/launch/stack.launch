@@ -10,6 +10,7 @@
   </include>
 
   <!-- behaviour generation and management -->
+  <include file="$(find social_mpc_nav)/launch/social_mpc.launch"/>
   <include file="$(find gaze_control)/launch/gaze.launch"/>
   <include file="$(find gesture_generation)/launch/gesture.launch"/>
   <include file="$(find interaction_manager)/launch/interaction_manager.launch"/>

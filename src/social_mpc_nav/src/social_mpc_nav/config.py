@@ -91,7 +91,7 @@ class ApproachParams:
 
     person_distance_m: float = 1.1
     group_margin_m: float = 0.8
-    fov_rad: float = 3.14159
+    fov_rad: float = 3.49
     lambda_trg: float = 0.3
     samples: int = 72
     on_no_pose: str = "abort"
@@ -137,6 +137,7 @@ class ModeParams:
     join_release_m: float = 1.0
     join_target_weight: float = 0.2
     stuck_timeout_s: float = 15.0
+    memory_s: float = 5.0
 
     def __post_init__(self) -> None:
         _positive(self, "modes", tuple(f.name for f in fields(self)))

@@ -13,6 +13,11 @@ Modes:
   timeout (which ends the goal with SUCCEEDED: it is the requested duration).
 - GUIDE a person to a pose: go to the pose, slower when they fall behind, waiting when far.
 
+Memory: the head camera sees a narrow cone, so people (the target above all) drop out of view
+while the robot turns or goes around someone. A person out of view stays in the scene at their
+last pose (moved on at their last velocity for up to a second) for ``modes.memory_s``; a target
+unseen for that long ends the goal with TARGET_LOST.
+
 Safety: a step whose first predicted move would enter an obstacle margin deeper, or someone's
 intimate space, stops the forward motion; stale inputs stop the robot (the node aborts after a
 while).
@@ -21,7 +26,7 @@ while).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import IntEnum
 
 import numpy as np
@@ -107,6 +112,8 @@ class Navigator:
         self.solver = make_solver(config.mpc, config.social, bounds)
         self.goal: Goal | None = None
         self.u_prev = np.zeros(2)
+        self.memory: dict[str, tuple[float, PersonState]] = {}
+        self.group_memory: dict[str, tuple[float, tuple[str, ...]]] = {}
         self._reset_goal_state()
 
     # -- goal life cycle ------------------------------------------------------------------
@@ -121,6 +128,7 @@ class Navigator:
         self.t_approach = -math.inf
         self.rotating = False
         self.target_last_seen = 0.0
+        self.target_state: PersonState | None = None
         self.best_distance = math.inf
         self.t_progress = 0.0
         self.t_stale = None
@@ -134,6 +142,8 @@ class Navigator:
         if bad is not None:
             return bad
         self.goal = goal
+        self.memory, self.group_memory = {}, {}
+        obs = self._remember(obs)
         self.t_start = self.t_progress = self.target_last_seen = obs.t_s
         if goal.target == Target.POSE and goal.mode != Mode.FOLLOW:
             try:
@@ -147,9 +157,9 @@ class Navigator:
         elif self._needs_approach(goal):
             self._update_approach(obs, force=True)
             if self.approach.pose is None and self.cfg.approach.on_no_pose == "abort":
+                why = f"no approach pose for {self._target_name()}: {self.approach.reason}"
                 self.goal = None
-                return Outcome(Status.UNREACHABLE, f"no approach pose for {self._target_name()}: "
-                               f"{self.approach.reason}")
+                return Outcome(Status.UNREACHABLE, why)
         return None
 
     def cancel(self) -> None:
@@ -206,6 +216,8 @@ class Navigator:
                 return self._end(Status.FAILED, f"no fresh {what} for {obs.t_s - self.t_stale:.1f} s")
             return self._stop(phase=f"waiting for {what}")
         self.t_stale = None
+        seen = obs
+        obs = self._remember(obs)
         if goal.timeout_s > 0 and elapsed > goal.timeout_s:
             if goal.mode == Mode.FOLLOW:
                 return self._end(Status.SUCCEEDED, f"followed '{goal.target_id}' for "
@@ -213,9 +225,11 @@ class Navigator:
             return self._end(Status.TIMED_OUT, f"timeout of {goal.timeout_s:.1f} s reached, "
                              f"{self._distance(obs):.2f} m from {self._target_name()}",
                              self._distance(obs))
-        lost = self._check_target(obs)
+        lost = self._check_target(seen)
         if lost is not None:
             return lost
+        if goal.mode == Mode.GUIDE and obs.t_s - self.target_last_seen > cfg.modes.memory_s:
+            return self._look_back(obs)
         final, heading = self._final_goal(obs)
         if final is None:  # JOIN with no approach pose, waiting
             return self._stop(phase=f"waiting for an approach pose: {self.approach.reason}")
@@ -293,11 +307,39 @@ class Navigator:
             return None
         if seen:
             self.target_last_seen = obs.t_s
+            self.target_state = obs.people.get(goal.target_id)
             return None
-        if obs.t_s - self.target_last_seen > self.cfg.node.person_timeout_s:
-            return self._end(Status.TARGET_LOST, f"lost {self._target_name() if goal.target != Target.POSE else repr(goal.target_id)}: "
-                             f"not seen for {obs.t_s - self.target_last_seen:.1f} s")
+        limit = self.cfg.modes.memory_s * (3.0 if goal.mode == Mode.GUIDE else 1.0)
+        if obs.t_s - self.target_last_seen > limit:
+            name = self._target_name() if goal.target != Target.POSE else f"'{goal.target_id}'"
+            return self._end(Status.TARGET_LOST, f"lost {name}: not seen for "
+                             f"{obs.t_s - self.target_last_seen:.1f} s")
         return None
+
+    def _look_back(self, obs: Observation) -> Command:
+        """GUIDE: the guided person walks behind, out of the camera's view; when unseen for
+        ``memory_s``, stop and turn towards where they were last seen, to find them again."""
+        p, (x, y, th) = self.target_state, obs.robot
+        err = 0.0 if p is None else wrap_angle(math.atan2(p.y - y, p.x - x) - th)
+        w = float(np.clip(self.cfg.modes.rotate_gain * err, -self.bounds.omega_max,
+                          self.bounds.omega_max))
+        return self._command(0.0, w, self._distance(obs), phase="looking for the guided person")
+
+    def _remember(self, obs: Observation) -> Observation:
+        """``obs`` with the people and groups seen in the last ``memory_s`` (see the module doc)."""
+        t, keep = obs.t_s, self.cfg.modes.memory_s
+        for pid, p in obs.people.items():
+            self.memory[pid] = (t, p)
+        for gid, members in obs.groups.items():
+            self.group_memory[gid] = (t, tuple(members))
+        self.memory = {k: v for k, v in self.memory.items() if t - v[0] <= keep}
+        self.group_memory = {k: v for k, v in self.group_memory.items() if t - v[0] <= keep}
+        people = {}
+        for pid, (seen, p) in self.memory.items():
+            age = min(t - seen, 1.0)
+            people[pid] = p if age <= 0 else replace(p, x=p.x + age * p.vx, y=p.y + age * p.vy)
+        groups = {gid: m for gid, (_, m) in self.group_memory.items()}
+        return replace(obs, people=people, groups=groups)
 
     def _group(self, obs: Observation, group_id: str) -> tuple[GroupState, list[PersonState]]:
         members = [obs.people[m] for m in obs.groups.get(group_id, ()) if m in obs.people]
@@ -317,6 +359,8 @@ class Navigator:
         goal = self.goal
         robot_xy = obs.robot[:2] if obs.robot else (0.0, 0.0)
         if goal.target == Target.GROUP:
+            if not any(m in obs.people for m in obs.groups.get(goal.target_id, ())):
+                return
             target, members = self._group(obs, goal.target_id)
         else:
             if goal.target_id not in obs.people:

@@ -1,0 +1,367 @@
+"""The ROS side of the social navigation: params in, messages converted, the navigator called.
+
+Inputs: TF ``map -> base_footprint`` (robot pose), latched ``/map`` (global path, static
+obstacles), ``/slam/grid_map`` (robot-centric local grid: dynamic obstacles), people and groups
+through ``spring_common.ros_people.PeopleListener``. Outputs: ``nav_vel`` (Twist, ``rate_hz``,
+zero when idle), the action server ``/behaviour/navigate`` (spring_nvb_msgs/Navigate), and the
+``/slam/*`` maps (``map_rate_hz``).
+
+Callbacks only store messages; the map timer rebuilds the obstacle cost; the action's execute
+thread runs the control loop. Errors in a goal abort it with a message; the node keeps running.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import traceback
+
+import actionlib
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import Pose2D, Twist
+from nav_msgs.msg import OccupancyGrid
+from scipy import ndimage
+from spring_common.people import Posture
+from spring_common.ros_people import PeopleListener
+from spring_common.ros_robot import load_base_limits, load_frames, load_robot_model
+from spring_nvb_msgs.msg import NavigateAction, NavigateFeedback, NavigateGoal, NavigateResult
+
+from social_mpc_nav import social
+from social_mpc_nav.config import NavConfig, RobotBounds
+from social_mpc_nav.grid import Grid, obstacle_cost, occupied_mask, resample, window
+from social_mpc_nav.navigator import Goal, Mode, Navigator, Observation, Outcome, Status, Target
+from social_mpc_nav.social import PersonState
+
+MAP_TOPICS = ("local_static_raw_map", "obstacle_map", "local_map", "local_static_cost_map",
+              "local_social_cost_map", "global_map")
+
+
+def _yaw(q) -> float:
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def grid_from_msg(msg: OccupancyGrid) -> tuple[Grid, float]:
+    """The message's cells as a Grid in its own frame (origin yaw returned apart), int values."""
+    info = msg.info
+    if info.width * info.height != len(msg.data) or info.resolution <= 0:
+        raise ValueError(f"malformed OccupancyGrid: {info.width}x{info.height} cells, "
+                         f"{len(msg.data)} values, resolution {info.resolution}")
+    data = np.asarray(msg.data, dtype=np.int16).reshape(info.height, info.width)
+    o = info.origin
+    return Grid(data, o.position.x, o.position.y, info.resolution), _yaw(o.orientation)
+
+
+def grid_to_msg(grid: Grid, values: np.ndarray, frame: str, stamp) -> OccupancyGrid:
+    msg = OccupancyGrid()
+    msg.header.frame_id = frame
+    msg.header.stamp = stamp
+    msg.info.map_load_time = stamp
+    msg.info.resolution = grid.resolution_m
+    msg.info.height, msg.info.width = values.shape
+    msg.info.origin.position.x = grid.origin_x
+    msg.info.origin.position.y = grid.origin_y
+    msg.info.origin.orientation.w = 1.0
+    msg.data = np.clip(np.rint(values), -1, 100).astype(np.int8).ravel().tolist()
+    return msg
+
+
+class SocialMpcNode:
+    """Owns the subscribers, publishers, the action server and the `Navigator`."""
+
+    def __init__(self) -> None:
+        params = rospy.get_param("~", {})
+        self.cfg = NavConfig.from_params({k: v for k, v in params.items() if isinstance(v, dict)})
+        model = load_robot_model()
+        self.bounds = RobotBounds.from_robot(load_base_limits(), model.base_radius_m)
+        self.frames = load_frames()
+        self.navigator = Navigator(self.cfg, self.bounds)
+        self.lock = threading.Lock()
+        self.static_mask: Grid | None = None
+        self.static_cost: Grid | None = None
+        self.obstacles: Grid | None = None
+        self.local_msg: OccupancyGrid | None = None
+        self.active = False
+        self.tf_buffer = tf2_ros.Buffer()
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.people = PeopleListener(self.tf_buffer, self.frames.map,
+                                     stale_after_s=self.cfg.node.person_timeout_s)
+        self.cmd_pub = rospy.Publisher("nav_vel", Twist, queue_size=1)
+        self.map_pubs = {name: rospy.Publisher(f"/slam/{name}", OccupancyGrid, queue_size=1,
+                                               latch=True) for name in MAP_TOPICS}
+        rospy.Subscriber("/map", OccupancyGrid, self._on_map, queue_size=1)
+        rospy.Subscriber("/slam/grid_map", OccupancyGrid, self._on_local, queue_size=1)
+        self._warm_up()
+        self.server = actionlib.SimpleActionServer("/behaviour/navigate", NavigateAction,
+                                                   execute_cb=self._execute, auto_start=False)
+        self.server.start()
+        rospy.Timer(rospy.Duration(1.0 / self.cfg.node.map_rate_hz), self._on_map_timer)
+        rospy.Timer(rospy.Duration(1.0 / self.cfg.node.rate_hz), self._on_idle_timer)
+        rospy.loginfo(f"social_mpc: ready ({self.cfg.mpc.solver} solver, base radius "
+                      f"{self.bounds.radius_m:.2f} m, v in [{self.bounds.v_min}, {self.bounds.v_max}])")
+
+    # -- inputs ----------------------------------------------------------------------------
+    def _on_map(self, msg: OccupancyGrid) -> None:
+        try:
+            grid, yaw = grid_from_msg(msg)
+            if abs(yaw) > 1e-6 or (msg.header.frame_id or self.frames.map) != self.frames.map:
+                raise ValueError(f"/map must be axis-aligned in '{self.frames.map}' "
+                                 f"(frame '{msg.header.frame_id}', yaw {yaw:.3f})")
+        except ValueError as err:
+            rospy.logerr_throttle(5.0, f"social_mpc: ignoring /map: {err}")
+            return
+        mask = Grid(occupied_mask(grid.data), grid.origin_x, grid.origin_y, grid.resolution_m)
+        margin = self.bounds.radius_m + self.cfg.mpc.inflation_m
+        cost = Grid(obstacle_cost(mask.data, mask.resolution_m, margin).astype(np.float32),
+                    mask.origin_x, mask.origin_y, mask.resolution_m)
+        with self.lock:
+            self.static_mask, self.static_cost, self.obstacles = mask, cost, cost
+        dilated = ndimage.distance_transform_edt(~mask.data) * mask.resolution_m < self.bounds.radius_m
+        self.map_pubs["global_map"].publish(grid_to_msg(mask, 100.0 * dilated, self.frames.map,
+                                                        rospy.Time.now()))
+        rospy.loginfo(f"social_mpc: map {grid.data.shape[1]}x{grid.data.shape[0]} at "
+                      f"{grid.resolution_m:.3f} m")
+
+    def _on_local(self, msg: OccupancyGrid) -> None:
+        self.local_msg = msg
+
+    def robot_pose(self) -> tuple[float, float, float] | None:
+        """map -> base_footprint, None if missing or older than ``tf_timeout_s``."""
+        try:
+            t = self.tf_buffer.lookup_transform(self.frames.map, self.frames.base, rospy.Time(0))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+                tf2_ros.ExtrapolationException):
+            return None
+        if (rospy.Time.now() - t.header.stamp).to_sec() > self.cfg.node.tf_timeout_s:
+            return None
+        tr = t.transform
+        return (tr.translation.x, tr.translation.y, _yaw(tr.rotation))
+
+    def observe(self) -> Observation:
+        persons = self.people.persons()
+        people = {pid: PersonState(p.x, p.y, p.yaw, p.vx, p.vy, p.omega,
+                                   p.posture == Posture.SITTING, pid)
+                  for pid, p in persons.items()
+                  if all(math.isfinite(v) for v in (p.x, p.y, p.yaw, p.vx, p.vy, p.omega))}
+        groups = {g: tuple(m) for g, m in self.people.groups().items()}
+        with self.lock:
+            mask, obstacles = self.static_mask, self.obstacles
+        return Observation(rospy.get_time(), self.robot_pose(), people, groups, mask, obstacles)
+
+    # -- maps --------------------------------------------------------------------------------
+    def _dynamic(self, like: Grid, robot, people) -> np.ndarray:
+        """Occupied cells of the fresh /slam/grid_map on ``like``'s cells (people removed: the
+        social cost handles them, with their motion)."""
+        msg = self.local_msg
+        if msg is None or robot is None:
+            return np.zeros(like.shape, bool)
+        if (rospy.Time.now() - msg.header.stamp).to_sec() > self.cfg.node.local_map_timeout_s:
+            return np.zeros(like.shape, bool)
+        try:
+            local, yaw0 = grid_from_msg(msg)
+            frame = msg.header.frame_id or self.frames.base
+            t = self.tf_buffer.lookup_transform(self.frames.map, frame, rospy.Time(0))
+        except (ValueError, tf2_ros.LookupException, tf2_ros.ConnectivityException,
+                tf2_ros.ExtrapolationException) as err:
+            rospy.logwarn_throttle(5.0, f"social_mpc: ignoring /slam/grid_map: {err}")
+            return np.zeros(like.shape, bool)
+        tr = t.transform
+        fx, fy, fyaw = tr.translation.x, tr.translation.y, _yaw(tr.rotation)
+        c, s = math.cos(fyaw), math.sin(fyaw)
+        # pose in map of the local grid's origin frame (origin rotation yaw0 folded in)
+        local = Grid(local.data, 0.0, 0.0, local.resolution_m)
+        ox = fx + c * msg.info.origin.position.x - s * msg.info.origin.position.y
+        oy = fy + s * msg.info.origin.position.x + c * msg.info.origin.position.y
+        values = resample(local, (ox, oy, fyaw + yaw0), like, fill=0)
+        occupied = values >= 50
+        if people:
+            xs = like.origin_x + (np.arange(like.shape[1]) + 0.5) * like.resolution_m
+            ys = like.origin_y + (np.arange(like.shape[0]) + 0.5) * like.resolution_m
+            gx, gy = np.meshgrid(xs, ys)
+            for p in people.values():
+                occupied &= (gx - p.x) ** 2 + (gy - p.y) ** 2 > 0.5**2
+        return occupied
+
+    def _on_map_timer(self, _event) -> None:
+        try:
+            self._update_maps()
+        except Exception as err:  # noqa: BLE001 - a map update must never kill the node
+            rospy.logerr_throttle(5.0, f"social_mpc: map update failed: {err}")
+
+    def _update_maps(self) -> None:
+        with self.lock:
+            mask, static_cost = self.static_mask, self.static_cost
+        robot = self.robot_pose()
+        if mask is None or robot is None:
+            return
+        obs = self.observe()
+        shape = (int(round(self.cfg.mpc.window_m / mask.resolution_m)),) * 2
+        win_mask = window(Grid(mask.data.astype(np.float32), mask.origin_x, mask.origin_y,
+                               mask.resolution_m), robot[0], robot[1], shape, fill=1.0)
+        dyn = self._dynamic(win_mask, robot, obs.people)
+        margin = self.bounds.radius_m + self.cfg.mpc.inflation_m
+        both = (win_mask.data > 0.5) | dyn
+        cost = Grid(obstacle_cost(both, mask.resolution_m, margin).astype(np.float32),
+                    win_mask.origin_x, win_mask.origin_y, win_mask.resolution_m)
+        # the MPC's window: static cost everywhere, dynamic obstacles near the robot
+        full = static_cost.data.copy()
+        r0 = int(round((cost.origin_y - static_cost.origin_y) / static_cost.resolution_m))
+        c0 = int(round((cost.origin_x - static_cost.origin_x) / static_cost.resolution_m))
+        h, w = full.shape
+        rs, re, cs, ce = max(r0, 0), min(r0 + shape[0], h), max(c0, 0), min(c0 + shape[1], w)
+        if rs < re and cs < ce:
+            full[rs:re, cs:ce] = cost.data[rs - r0:re - r0, cs - c0:ce - c0]
+        with self.lock:
+            self.obstacles = Grid(full, static_cost.origin_x, static_cost.origin_y,
+                                  static_cost.resolution_m)
+        self._publish_maps(robot, win_mask, dyn, obs, margin)
+
+    def _publish_maps(self, robot, win_mask: Grid, dyn: np.ndarray, obs: Observation,
+                      margin: float) -> None:
+        if not any(p.get_num_connections() for p in self.map_pubs.values()):
+            return
+        size = int(round(self.cfg.node.local_map_size_m / win_mask.resolution_m))
+        local = window(win_mask, robot[0], robot[1], (size, size), fill=1.0)
+        local_dyn = window(Grid(dyn.astype(np.float32), win_mask.origin_x, win_mask.origin_y,
+                                win_mask.resolution_m), robot[0], robot[1], (size, size), 0.0)
+        res = local.resolution_m
+        static_occ = local.data > 0.5
+        raw = ndimage.distance_transform_edt(~static_occ) * res < self.bounds.radius_m
+        dyn_occ = local_dyn.data > 0.5
+        stamp, frame = rospy.Time.now(), self.frames.map
+        pub = self.map_pubs
+        pub["local_static_raw_map"].publish(grid_to_msg(local, 100.0 * raw, frame, stamp))
+        pub["obstacle_map"].publish(grid_to_msg(local, 100.0 * dyn_occ, frame, stamp))
+        pub["local_map"].publish(grid_to_msg(local, 100.0 * (raw | dyn_occ), frame, stamp))
+        cost = obstacle_cost(static_occ, res, margin)
+        pub["local_static_cost_map"].publish(grid_to_msg(local, 100.0 * cost / margin, frame, stamp))
+        people = social.pack_people(list(obs.people.values()), max(len(obs.people), 1),
+                                    self.cfg.social.sitting_scale)
+        groups = social.pack_groups(self.navigator._all_groups(obs), max(len(obs.groups), 1),
+                                    self.cfg.social.group_sigma_scale)
+        soc = social.social_grid(people, groups, self.cfg.social, local.origin_x, local.origin_y,
+                                 res, (size, size))
+        peak = max(self.cfg.social.amplitude, self.cfg.social.group_weight)
+        pub["local_social_cost_map"].publish(grid_to_msg(local, 100.0 * soc / peak, frame, stamp))
+
+    # -- outputs -----------------------------------------------------------------------------
+    def publish_cmd(self, v: float, w: float) -> None:
+        msg = Twist()
+        msg.linear.x, msg.angular.z = v, w
+        self.cmd_pub.publish(msg)
+
+    def _on_idle_timer(self, _event) -> None:
+        if not self.active:
+            self.publish_cmd(0.0, 0.0)
+
+    def _warm_up(self) -> None:
+        """Compile the MPC before the first goal (a solve on an empty scene)."""
+        from social_mpc_nav.mpc import Problem  # noqa: PLC0415
+
+        grid = Grid(np.zeros((40, 40), np.float32), -1.0, -1.0, 0.05)
+        self.navigator.solver.solve(Problem(
+            np.zeros(3), np.zeros(2), np.array([1.0, 0.0, 0.0, 0.0]),
+            social.pack_people([], self.cfg.mpc.max_people),
+            social.pack_groups([], self.cfg.mpc.max_groups), grid))
+        self.navigator.solver.reset()
+
+    # -- the action --------------------------------------------------------------------------
+    def to_goal(self, msg: NavigateGoal, obs: Observation) -> Goal | Outcome:
+        """The message as a core `Goal` with the pose in map, or an `Outcome` if invalid."""
+        try:
+            target, mode = Target(msg.target_type), Mode(msg.mode)
+        except ValueError:
+            return Outcome(Status.INVALID_GOAL, f"unknown target_type {msg.target_type} or mode "
+                           f"{msg.mode} (target 0..2, mode 0..3)")
+        pose = (msg.pose.x, msg.pose.y, msg.pose.theta)
+        if not all(math.isfinite(v) for v in (*pose, msg.timeout)):
+            return Outcome(Status.INVALID_GOAL, f"non-finite pose ({pose[0]}, {pose[1]}, {pose[2]}) "
+                           f"or timeout {msg.timeout}")
+        frame = msg.frame_id or self.frames.map
+        uses_pose = target == Target.POSE or mode == Mode.GUIDE
+        if uses_pose and frame != self.frames.map:
+            if frame != self.frames.base:
+                return Outcome(Status.INVALID_GOAL, f"unknown frame '{frame}': use "
+                               f"'{self.frames.map}' or '{self.frames.base}'")
+            if obs.robot is None:
+                return Outcome(Status.FAILED, "no robot pose to convert a base_footprint goal")
+            rx, ry, ryaw = obs.robot
+            c, s = math.cos(ryaw), math.sin(ryaw)
+            pose = (rx + c * pose[0] - s * pose[1], ry + s * pose[0] + c * pose[1], ryaw + pose[2])
+        return Goal(target, mode, msg.target_id, pose, float(msg.timeout))
+
+    def _result(self, outcome: Outcome, distance: float, t0: float) -> NavigateResult:
+        r = NavigateResult()
+        r.status, r.message = int(outcome.status), outcome.message
+        r.distance = distance if math.isfinite(distance) else -1.0
+        r.duration = rospy.get_time() - t0
+        return r
+
+    def _finish(self, outcome: Outcome, distance: float, t0: float) -> None:
+        result = self._result(outcome, distance, t0)
+        log = rospy.loginfo if outcome.status == Status.SUCCEEDED else rospy.logwarn
+        log(f"social_mpc: goal {outcome.status.name}: {outcome.message}")
+        if outcome.status == Status.SUCCEEDED:
+            self.server.set_succeeded(result, outcome.message)
+        elif outcome.status == Status.PREEMPTED:
+            self.server.set_preempted(result, outcome.message)
+        else:
+            self.server.set_aborted(result, outcome.message)
+
+    def _execute(self, msg: NavigateGoal) -> None:
+        t0 = rospy.get_time()
+        self.active = True
+        distance = math.nan
+        try:
+            obs = self.observe()
+            goal = self.to_goal(msg, obs)
+            if isinstance(goal, Outcome):
+                return self._finish(goal, distance, t0)
+            rejected = self.navigator.start(goal, obs)
+            if rejected is not None:
+                return self._finish(rejected, distance, t0)
+            rospy.loginfo(f"social_mpc: goal {goal.mode.name} {goal.target.name} "
+                          f"'{goal.target_id}' pose {tuple(round(v, 2) for v in goal.pose)}")
+            rate = rospy.Rate(self.cfg.node.rate_hz)
+            while not rospy.is_shutdown():
+                if self.server.is_preempt_requested():
+                    self.navigator.cancel()
+                    self.publish_cmd(0.0, 0.0)
+                    why = ("preempted by a new goal" if self.server.is_new_goal_available()
+                           else "cancelled")
+                    return self._finish(Outcome(Status.PREEMPTED, why), distance, t0)
+                obs = self.observe()
+                cmd = self.navigator.step(obs)
+                self.publish_cmd(cmd.v, cmd.omega)
+                distance = cmd.distance
+                if cmd.outcome is not None:
+                    return self._finish(cmd.outcome, distance, t0)
+                fb = NavigateFeedback()
+                fb.distance = distance if math.isfinite(distance) else -1.0
+                if obs.robot is not None:
+                    fb.robot_pose = Pose2D(*obs.robot)
+                self.server.publish_feedback(fb)
+                rate.sleep()
+            self.navigator.cancel()
+            self._finish(Outcome(Status.FAILED, "node shutting down"), distance, t0)
+        except Exception as err:  # noqa: BLE001 - a bad goal must never kill the node
+            rospy.logerr(f"social_mpc: goal failed: {traceback.format_exc()}")
+            self.navigator.cancel()
+            self.publish_cmd(0.0, 0.0)
+            if self.server.is_active():
+                self._finish(Outcome(Status.FAILED, f"internal error: {type(err).__name__}: {err}"),
+                             distance, t0)
+        finally:
+            self.publish_cmd(0.0, 0.0)
+            self.active = False
+
+
+def main() -> None:
+    rospy.init_node("social_mpc")
+    try:
+        SocialMpcNode()
+    except (ValueError, RuntimeError) as err:
+        rospy.logfatal(f"social_mpc: {err}")
+        raise SystemExit(1) from err
+    rospy.spin()

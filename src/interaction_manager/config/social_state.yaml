@@ -4,6 +4,8 @@ map_frame: map                 # frame of positions and of the robot pose (defau
 base_frame: base_footprint     # the robot's base frame (default base_footprint)
 stale_after_s: 1.0             # a person whose TF is older than this is not seen (s, default 1)
 publish_engagement: true       # publish /humans/persons/<id>/engagement_status (default true)
+intent_estimator: ""           # who wants to interact: "module:Class" built as Class(analyzer params); "" = geometric (default "")
+engagement_estimator: ""       # engagement: "module:Class" likewise; "" = geometric (default "")
 analyzer:
   departure_s: 1.0             # unseen for this long: the person left (s, default 1)
   facing_tolerance_rad: 0.5    # the robot within this angle of a person's heading: facing (rad, default 0.5)

@@ -25,6 +25,7 @@ from interaction_manager.social import (
     Observation,
     SocialParams,
     SocialStateAnalyzer,
+    load_estimator,
 )
 from spring_nvb_msgs.msg import PersonState, SocialGroup, SocialState
 
@@ -38,6 +39,8 @@ class SocialNodeConfig:
     base_frame: str = "base_footprint"
     stale_after_s: float = 1.0
     publish_engagement: bool = True
+    intent_estimator: str = ""  # "module:Class" of a learned one; "" = the geometric one
+    engagement_estimator: str = ""  # the same for engagement
 
     def __post_init__(self) -> None:
         for name in ("rate_hz", "stale_after_s"):
@@ -49,7 +52,15 @@ class SocialNodeConfig:
 class SocialStateNode:
     def __init__(self, config: SocialNodeConfig, params: SocialParams) -> None:
         self.config = config
-        self.analyzer = SocialStateAnalyzer(params)
+        self.analyzer = SocialStateAnalyzer(
+            params,
+            intent=load_estimator(config.intent_estimator, params, "intent_estimator")
+            if config.intent_estimator
+            else None,
+            engagement=load_estimator(config.engagement_estimator, params, "engagement_estimator")
+            if config.engagement_estimator
+            else None,
+        )
         self._tf = tf2_ros.Buffer()
         self._tf_listener = tf2_ros.TransformListener(self._tf)
         self.people = PeopleListener(self._tf, reference_frame=config.map_frame,

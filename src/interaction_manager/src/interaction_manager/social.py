@@ -17,11 +17,15 @@ learned one implementing the same protocol:
   -> ENGAGED (mean > ``engaged_threshold``) -> DISENGAGING (mean < ``engaged_threshold``)
   -> DISENGAGED (mean < ``engaging_threshold``).
 
+A learned estimator replaces either one by name: ``load_estimator("my_pkg.module:Class",
+params)`` (the social state node's ``intent_estimator`` / ``engagement_estimator`` parameters).
+
 ``diff_events`` turns two successive states into the events the plans react to.
 """
 
 from __future__ import annotations
 
+import importlib
 import math
 from collections import deque
 from collections.abc import Mapping
@@ -298,6 +302,25 @@ class SocialStateAnalyzer:
         group_map = {g: [m for m in ms if m in people] for g, ms in (groups or {}).items()}
         self.state = SocialState(t, people, {g: ms for g, ms in group_map.items() if ms})
         return self.state
+
+
+def load_estimator(spec: str, params: SocialParams, role: str = "estimator") -> Any:
+    """The estimator named ``"module:Class"``, built as ``Class(params)``; ValueError naming
+    ``role`` and ``spec`` when it cannot be imported or lacks ``update``/``forget``."""
+    module_name, _, class_name = spec.partition(":")
+    if not module_name or not class_name:
+        raise ValueError(f"social_state.{role}: {spec!r} is not 'module:Class'")
+    try:
+        cls = getattr(importlib.import_module(module_name), class_name)
+    except (ImportError, AttributeError) as err:
+        raise ValueError(f"social_state.{role}: cannot load {spec!r}: {err}") from None
+    try:
+        estimator = cls(params)
+    except Exception as err:  # noqa: BLE001 - any failure of foreign code, reported by name
+        raise ValueError(f"social_state.{role}: cannot build {spec!r}: {err!r}") from None
+    if not all(callable(getattr(estimator, m, None)) for m in ("update", "forget")):
+        raise ValueError(f"social_state.{role}: {spec!r} has no update() and forget()")
+    return estimator
 
 
 def diff_events(before: Mapping[str, Any], after: Mapping[str, Any]) -> list[Event]:

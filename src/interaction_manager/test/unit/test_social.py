@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import pytest
 from interaction_manager.social import (
@@ -10,6 +11,7 @@ from interaction_manager.social import (
     SocialParams,
     SocialStateAnalyzer,
     diff_events,
+    load_estimator,
 )
 
 ROBOT = (0.0, 0.0, 0.0)
@@ -155,3 +157,46 @@ def test_params_are_validated(bad, message):
         SocialParams(**bad)
     with pytest.raises(ValueError, match=r"unknown parameter\(s\) \['speed'\]"):
         SocialParams.from_dict({"speed": 1})
+
+
+class ConstantIntent:
+    """A stand-in for a learned estimator: everyone wants to interact."""
+
+    def __init__(self, params: SocialParams) -> None:
+        self.params = params
+
+    def update(self, t: float, facts) -> tuple[bool, str]:  # noqa: ANN001
+        return True, "the model says so"
+
+    def forget(self, pid: str) -> None:
+        pass
+
+
+def test_a_learned_estimator_replaces_the_geometric_one_by_name() -> None:
+    params = SocialParams()
+    intent = load_estimator(f"{__name__}:ConstantIntent", params, "intent_estimator")
+    assert isinstance(intent, ConstantIntent) and intent.params is params
+    analyzer = SocialStateAnalyzer(params, intent=intent)
+    far = Observation("p1", 5.0, 0.0, math.pi, vx=-1.0)  # far, walking: geometric says no
+    state = analyzer.update(0.0, (0.0, 0.0, 0.0), [far])
+    assert state.people["p1"].wants_to_interact and state.people["p1"].reason == "the model says so"
+
+
+class NoMethods:
+    def __init__(self, params: SocialParams) -> None:
+        pass
+
+
+@pytest.mark.parametrize(
+    ("spec", "why"),
+    [
+        ("no_colon", "is not 'module:Class'"),
+        ("no_such_module_x:Cls", "cannot load"),
+        ("math:NoSuchClass", "cannot load"),
+        ("fractions:Fraction", "cannot build"),
+        (f"{__name__}:NoMethods", "has no update() and forget()"),
+    ],
+)
+def test_a_bad_estimator_name_is_a_clear_error(spec: str, why: str) -> None:
+    with pytest.raises(ValueError, match=r"social_state\.intent_estimator: .*" + re.escape(why)):
+        load_estimator(spec, SocialParams(), "intent_estimator")

@@ -9,6 +9,13 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>actionlib</exec_depend>
   <exec_depend>spring_nvb_msgs</exec_depend>
+  <exec_depend>hri_msgs</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
   <depend>spring_common</depend>
   <test_depend>rostest</test_depend>
+  <test_depend>spring_bringup</test_depend>
+  <test_depend>ari_fake_robot</test_depend>
 </package>

@@ -59,6 +59,8 @@ modes:
   intimate_radius_m: 0.45   # intimate space: the robot's edge never moves closer (m), default 0.45
   join_release_m: 1.0       # within this of the approach pose, the target's spaces weaken (m), default 1
   join_target_weight: 0.2   # ... to this fraction, so the robot can arrive (0..1], default 0.2
+  release_level: 0.05       # ... as do (any mode) those whose personal space at the final pose
+                            # exceeds this (1), default 0.05
   stuck_timeout_s: 15.0     # no 0.1 m of progress for this long: UNREACHABLE (s), default 15
   memory_s: 5.0             # people out of view stay at their last pose this long; a target
                             # unseen this long is TARGET_LOST (s), default 5

@@ -136,6 +136,7 @@ class ModeParams:
     intimate_radius_m: float = 0.45
     join_release_m: float = 1.0
     join_target_weight: float = 0.2
+    release_level: float = 0.05
     stuck_timeout_s: float = 15.0
     memory_s: float = 5.0
 

@@ -269,7 +269,7 @@ class Navigator:
         people = self._mpc_people(obs)
         groups = self._mpc_groups(obs)
         problem = Problem(np.asarray(obs.robot, float), self.u_prev.copy(), mpc_goal, people,
-                          groups, obs.obstacles)
+                          groups, self._with_people(obs))
         sol = self.solver.solve(problem)
         v, w = sol.controls[0]
         v = self._guide_limit(obs, v)
@@ -459,16 +459,48 @@ class Navigator:
                     packed[i, social.GMASK] = self.cfg.modes.join_target_weight
         return packed
 
+    def _with_people(self, obs: Observation) -> Grid:
+        """``F_obs`` with everyone's intimate space as an obstacle disk (radius
+        ``intimate_radius_m``), so that the MPC goes around people instead of into the flat top of
+        their Gaussian (where the safety stop would hold it)."""
+        grid, res = obs.obstacles, obs.obstacles.resolution_m
+        reach = self.cfg.modes.intimate_radius_m + self.bounds.radius_m + self.cfg.mpc.inflation_m
+        rx, ry = obs.robot[:2]
+        near = [p for p in obs.people.values()
+                if math.hypot(p.x - rx, p.y - ry) < self.cfg.mpc.window_m / 2]
+        if not near:
+            return grid
+        data = np.array(grid.data, dtype=np.float32, copy=True)
+        k = int(math.ceil(reach / res)) + 1
+        for p in near:
+            r, c = grid.world_to_cell(p.x, p.y)
+            r0, r1 = max(r - k, 0), min(r + k + 1, data.shape[0])
+            c0, c1 = max(c - k, 0), min(c + k + 1, data.shape[1])
+            if r0 >= r1 or c0 >= c1:
+                continue
+            ys = grid.origin_y + (np.arange(r0, r1) + 0.5) * res
+            xs = grid.origin_x + (np.arange(c0, c1) + 0.5) * res
+            d = np.hypot(xs[None, :] - p.x, ys[:, None] - p.y)
+            np.maximum(data[r0:r1, c0:c1], np.maximum(reach - d, 0.0), out=data[r0:r1, c0:c1])
+        return Grid(data, grid.origin_x, grid.origin_y, res)
+
     def _release_targets(self, obs: Observation) -> set[str]:
-        goal = self.goal
-        if not self._needs_approach(goal) or self.final is None:
+        """Ids whose spaces weaken near the end: the JOIN target (person or group members), and
+        in every mode the people whose personal space at the final pose exceeds ``release_level``
+        (a goal 1.2 m in front of someone must stay reachable)."""
+        goal, final = self.goal, self.final
+        if final is None or goal.mode == Mode.FOLLOW or math.hypot(
+                final[0] - obs.robot[0], final[1] - obs.robot[1]) > self.cfg.modes.join_release_m:
             return set()
-        if math.hypot(self.final[0] - obs.robot[0], self.final[1] - obs.robot[1]) > \
-                self.cfg.modes.join_release_m:
-            return set()
-        if goal.target == Target.PERSON:
-            return {goal.target_id}
-        return set(obs.groups.get(goal.target_id, ()))
+        none = social.pack_groups([], 1)
+        out = {pid for pid, p in obs.people.items()
+               if social.social_cost(np, np.array([final[0]]), np.array([final[1]]),
+                                     social.pack_people([p], 1, self.cfg.social.sitting_scale),
+                                     none, self.cfg.social)[0] > self.cfg.modes.release_level}
+        if self._needs_approach(goal):
+            out |= ({goal.target_id} if goal.target == Target.PERSON
+                    else set(obs.groups.get(goal.target_id, ())))
+        return out
 
     def _guide_limit(self, obs: Observation, v: float) -> float:
         goal = self.goal
@@ -483,20 +515,34 @@ class Navigator:
         return v
 
     def _safety(self, obs: Observation, v: float, w: float) -> float:
-        """Zero forward speed if the next move goes deeper into an obstacle's margin (within the
-        robot's radius) or into someone's intimate space."""
+        """The forward speed, zero if the next move goes deeper into an obstacle's margin (within
+        the robot's radius) or into someone's intimate space; inside someone's intimate space
+        (they walked up to the robot), a slow step back when that leaves it."""
         if v == 0.0:
             return v
+        if self._move_ok(obs, v):
+            return v
+        back = 0.5 * self.bounds.v_min
+        if back < 0.0 and self._inside_intimate(obs) and self._move_ok(obs, back):
+            return back
+        return 0.0
+
+    def _inside_intimate(self, obs: Observation) -> bool:
+        r = self.cfg.modes.intimate_radius_m + self.bounds.radius_m
+        x, y, _ = obs.robot
+        return any(math.hypot(p.x - x, p.y - y) < r for p in obs.people.values())
+
+    def _move_ok(self, obs: Observation, v: float) -> bool:
         x, y, th = obs.robot
         dt = 2.0 / self.cfg.node.rate_hz
         nx, ny = x + dt * v * math.cos(th), y + dt * v * math.sin(th)
         inflation = self.cfg.mpc.inflation_m
         now_c, next_c = obs.obstacles.value(x, y, 1.0), obs.obstacles.value(nx, ny, 1.0)
         if next_c > inflation and next_c > now_c:
-            return 0.0
+            return False
         r = self.cfg.modes.intimate_radius_m + self.bounds.radius_m
         for p in obs.people.values():
             d_next = math.hypot(p.x - nx, p.y - ny)
             if d_next < r and d_next < math.hypot(p.x - x, p.y - y):
-                return 0.0
-        return v
+                return False
+        return True

@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""rostest client of nav_waiting_room.test: /behaviour/navigate on the fake ARI, waiting room.
+
+What the robot did is measured outside the node: TF for the robot and the people (ROS4HRI
+frames of the fake ARI), every nav_vel command, the fake ARI's collision reports.
+"""
+
+import math
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+from nav_msgs.msg import OccupancyGrid
+from social_mpc_nav.ros_testing import Nav, Trace, wait_tracked
+from spring_common.robot_model import BaseLimits, RobotModel
+from spring_common.testing import wait_for
+
+from spring_nvb_msgs.msg import NavigateGoal, NavigateResult
+
+INTIMATE_M = 0.45
+G1 = ("p2", "p3", "p4")
+SLAM = ("local_static_raw_map", "obstacle_map", "local_map", "local_static_cost_map",
+        "local_social_cost_map", "global_map")
+
+
+class NavWaitingRoom(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("nav_waiting_room_rostest")
+        cls.limits = BaseLimits.from_params(rospy.get_param("/mobile_base_controller"))
+        cls.radius = RobotModel.from_urdf(rospy.get_param("/robot_description")).base_radius_m
+        cls.params = rospy.get_param("/social_mpc")
+        cls.trace = Trace()
+        cls.maps = {}
+        cls.subs = [rospy.Subscriber(f"/slam/{n}", OccupancyGrid,
+                                     lambda m, n=n: cls.maps.__setitem__(n, m)) for n in SLAM]
+        cls.static_map = wait_for(lambda: rospy.wait_for_message("/map", OccupancyGrid, 5.0),
+                                  60.0, "/map")
+        cls.nav = Nav(timeout_s=120.0)
+        wait_for(cls.trace.pose, 30.0, "robot pose from TF")
+
+    def assert_clear_of_people(self, t0, t1, ids, seen=()):
+        """Robot edge never closer than the intimate distance to any of ``ids`` (those in
+        ``seen`` must have been measured), and no collision reported."""
+        for pid in ids:
+            d = self.trace.min_distance(pid, t0, t1) - self.radius
+            print(f"closest approach to {pid}: robot edge {d:.2f} m")
+            if pid in seen:
+                self.assertTrue(math.isfinite(d), f"{pid} never measured next to the robot")
+            self.assertGreaterEqual(d, INTIMATE_M - 0.02,
+                                    f"robot edge {d:.2f} m from {pid}: inside intimate space")
+        self.assertEqual(self.trace.collisions_since(t0), [], "the fake ARI reported a collision")
+
+    def test_01_bad_goals_are_rejected_and_the_node_lives_on(self):
+        P, G = NavigateGoal.TARGET_PERSON, NavigateGoal.TARGET_GROUP
+        cases = [
+            (dict(target_type=P, mode=NavigateGoal.MODE_JOIN, target_id="nobody"),
+             NavigateResult.INVALID_GOAL, "unknown person 'nobody'"),
+            (dict(target_type=G, mode=NavigateGoal.MODE_JOIN, target_id="g42"),
+             NavigateResult.INVALID_GOAL, "unknown group 'g42'"),
+            (dict(pose=(4.0, 2.0, 0.0)), NavigateResult.INVALID_GOAL, "inside an obstacle"),
+            (dict(pose=(-6.0, 0.0, 0.0)), NavigateResult.INVALID_GOAL, "inside an obstacle"),
+            (dict(pose=(math.nan, 0.0, 0.0)), NavigateResult.INVALID_GOAL, "non-finite"),
+            (dict(pose=(1.0, 0.0, math.inf)), NavigateResult.INVALID_GOAL, "non-finite"),
+            (dict(pose=(1.0, 0.0, 0.0), frame="odomx"), NavigateResult.INVALID_GOAL,
+             "unknown frame 'odomx'"),
+            (dict(pose=(20.0, 0.0, 0.0)), NavigateResult.INVALID_GOAL, "off the map"),
+            (dict(target_type=G, mode=NavigateGoal.MODE_FOLLOW, target_id="g1"),
+             NavigateResult.INVALID_GOAL, "FOLLOW needs a person"),
+            (dict(target_type=9), NavigateResult.INVALID_GOAL, "unknown target_type 9"),
+            (dict(pose=(1.0, 0.0, 0.0), timeout=-1.0), NavigateResult.INVALID_GOAL, "negative"),
+        ]
+        failures = []
+        for goal, status, text in cases:
+            res, _ = self.nav.run(20.0, **goal)
+            if res.status != status or text not in res.message:
+                failures.append(f"{goal}: got {res.status} '{res.message}', want {status} '{text}'")
+        self.assertEqual(failures, [])
+        # no motion from rejected goals, and the server still takes a real one
+        self.assertTrue(all(v == 0.0 for _, v, _ in self.trace.cmds_since(0.0)))
+
+    def test_02_join_the_group_of_three(self):
+        for pid in G1:
+            wait_tracked(self.trace, pid, 20.0)
+        res, t0 = self.nav.run(90.0, target_type=NavigateGoal.TARGET_GROUP,
+                               mode=NavigateGoal.MODE_JOIN, target_id="g1", timeout=80.0)
+        t1 = rospy.get_time()
+        self.assertEqual(res.status, NavigateResult.SUCCEEDED, res.message)
+        members = np.array([self.trace.person_at(pid, t1, 30.0) or (np.nan, np.nan)
+                            for pid in G1])
+        self.assertFalse(np.isnan(members).any(), f"members not all seen: {members}")
+        centre = members.mean(axis=0)
+        radius = float(np.linalg.norm(members - centre, axis=1).mean())
+        x, y, yaw = self.trace.pose()
+        # the approach area: on the circle of radius r_group + margin, facing the centre
+        ring = radius + self.params["approach"]["group_margin_m"]
+        tol = self.params["modes"]["join_tolerance_m"]
+        self.assertAlmostEqual(math.hypot(x - centre[0], y - centre[1]), ring, delta=tol + 0.1)
+        facing = math.atan2(centre[1] - y, centre[0] - x)
+        self.assertLess(abs(math.remainder(facing - yaw, 2 * math.pi)), 0.35)
+        # never inside anyone's intimate space, never across the o-space (the members' circle)
+        self.assert_clear_of_people(t0, t1, G1, seen=G1)
+        inside = [math.hypot(px - centre[0], py - centre[1])
+                  for t, px, py, _ in self.trace.robot_since(t0) if t <= t1]
+        self.assertGreater(min(inside), radius + self.radius,
+                           f"the robot entered the o-space: {min(inside):.2f} m from the centre")
+        self.assertGreater(self.trace.path_length(t0, t1), 1.0)
+
+    def test_03_reach_a_pose_across_the_waiting_room(self):
+        goal = (-3.8, -2.0, -math.pi / 2)  # waiting_area, in front of the seated p1
+        res, t0 = self.nav.run(120.0, pose=goal, timeout=110.0)
+        t1 = rospy.get_time()
+        self.assertEqual(res.status, NavigateResult.SUCCEEDED, res.message)
+        x, y, yaw = self.trace.pose()
+        self.assertLess(math.hypot(x - goal[0], y - goal[1]),
+                        self.params["modes"]["goal_tolerance_m"] + 0.05)
+        self.assertLess(abs(math.remainder(yaw - goal[2], 2 * math.pi)),
+                        self.params["modes"]["yaw_tolerance_rad"] + 0.05)
+        self.assertLess(res.distance, 0.25)
+        self.assertGreater(self.trace.path_length(t0, t1), 4.0)
+        self.assertGreater(len(self.nav.feedback), 10)
+        self.assert_clear_of_people(t0, t1, list(self.trace.people))
+
+    def test_04_slam_maps_are_published(self):
+        wait_for(lambda: len(self.maps) == len(SLAM), 20.0, f"the /slam maps {SLAM}")
+        for name, m in self.maps.items():
+            data = np.asarray(m.data)
+            self.assertEqual(m.info.width * m.info.height, len(data), name)
+            self.assertTrue(((data >= 0) & (data <= 100)).all(), f"{name} out of 0..100")
+            self.assertEqual(m.header.frame_id, "map", name)
+        g, s = self.maps["global_map"], self.static_map
+        self.assertEqual((g.info.width, g.info.height), (s.info.width, s.info.height))
+        # dilated: at least as many occupied cells as /map
+        self.assertGreater(int(np.sum(np.asarray(g.data) >= 50)),
+                           int(np.sum(np.asarray(s.data) >= 50)))
+        local = np.asarray(self.maps["local_map"].data)
+        raw = np.asarray(self.maps["local_static_raw_map"].data)
+        obst = np.asarray(self.maps["obstacle_map"].data)
+        self.assertTrue((local == np.maximum(raw, obst)).all(), "local_map = max of both")
+        # people in view make a social cost
+        wait_for(lambda: np.max(self.maps["local_social_cost_map"].data) > 20, 20.0,
+                 "social cost around the people in view")
+
+    def test_05_nav_vel_within_limits_and_zero_when_idle(self):
+        cmds = self.trace.cmds_since(0.0)
+        self.assertGreater(len(cmds), 100)
+        eps = 1e-6
+        lim = self.limits
+        bad = [(v, w) for _, v, w in cmds
+               if not (lim.min_linear_mps - eps <= v <= lim.max_linear_mps + eps
+                       and abs(w) <= lim.max_angular_radps + eps)]
+        self.assertEqual(bad, [], "nav_vel outside the base limits")
+        self.assertTrue(any(abs(v) > 0.3 for _, v, _ in cmds), "the robot never drove")
+        # idle: zeros, at about the control rate (generous bound for a loaded machine)
+        t0 = rospy.get_time()
+        wait_for(lambda: rospy.get_time() > t0 + 2.0, 5.0, "2 s idle")
+        idle = self.trace.cmds_since(t0)
+        self.assertGreater(len(idle), 5, "nav_vel not published while idle")
+        self.assertTrue(all(v == 0.0 and w == 0.0 for _, v, w in idle), "non-zero while idle")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("social_mpc_nav", "nav_waiting_room", NavWaitingRoom)

@@ -1,0 +1,19 @@
+# Test world of nav_people.test (schema: spring_bringup/worlds/README.md). An open hall 12 m x 8 m:
+# w1 paces the line y = 0.5 between x = -2.5 and 2.5 (head-on with the robot crossing the hall),
+# f1 walks a loop around the hall (the person to follow), and a walled pen in the north-east
+# whose inside is free but cannot be reached (UNREACHABLE).
+name: nav_people
+bounds: [-6.0, -4.0, 6.0, 4.0]
+resolution: 0.05
+walls:
+  - {points: [[-6, -4], [6, -4], [6, 4], [-6, 4], [-6, -4]], thickness: 0.1}
+  - {points: [[3.5, 2.0], [5.0, 2.0], [5.0, 3.5], [3.5, 3.5], [3.5, 2.0]], thickness: 0.1}   # the pen
+robot:
+  pose: [-4.5, 0.5, 0.0]
+people:
+  - id: w1
+    pose: [2.5, 0.5, 3.1416]
+    motion: {type: waypoints, waypoints: [[-2.5, 0.5], [2.5, 0.5]], speed_mps: 0.8, loop: true}
+  - id: f1
+    pose: [-3.5, -2.5, 0.0]
+    motion: {type: waypoints, waypoints: [[3.0, -2.5], [3.0, 2.2], [-3.5, 2.2], [-3.5, -2.5]], speed_mps: 0.5, loop: true}

@@ -5,7 +5,8 @@ The same closed-loop scenario for both, in one process, on one CPU core: the wai
 the robot crossing the room from its west side to the doorway, with 5, 10 and 20 people (the
 world's people, then extra walkers looping across the room), simulated by the fake ARI's people
 model (social force, F-formation for the group). Printed per solver and people count: median and
-p95 time of one control step (social cost update + solve), closed-loop cost (the true stage cost
+p95 time of one control step (social cost update: people and groups packed, intimate disks in
+F_obs, the reference's numpy grid; + solve), closed-loop cost (the true stage cost
 of the executed steps, people where they really were), path length, time to the goal, closest
 distance to a person, then per people count `speed-up: X` (median step of the reference / fast).
 
@@ -18,7 +19,8 @@ from __future__ import annotations
 import os
 
 # One CPU core, single-threaded XLA: set before jax is imported.
-os.environ.setdefault("XLA_FLAGS", "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1")
+os.environ.setdefault("XLA_FLAGS",
+                      "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1")
 try:
     os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[-1]})
 except (AttributeError, OSError):
@@ -33,16 +35,16 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 from ari_fake_robot.people_sim import PeopleSimulation  # noqa: E402
-from spring_common.people import Posture  # noqa: E402
-from spring_common.robot_model import BaseLimits, RobotModel  # noqa: E402
-from spring_common.world import World  # noqa: E402
-
-from social_mpc_nav.config import NavConfig, RobotBounds  # noqa: E402
 from social_mpc_nav.grid import Grid, obstacle_cost  # noqa: E402
 from social_mpc_nav.model import step as unicycle_step  # noqa: E402
 from social_mpc_nav.mpc import StageCost  # noqa: E402
 from social_mpc_nav.navigator import Goal, Mode, Navigator, Observation, Target  # noqa: E402
 from social_mpc_nav.social import GroupState, PersonState, pack_groups, pack_people  # noqa: E402
+from spring_common.people import Posture  # noqa: E402
+from spring_common.robot_model import BaseLimits, RobotModel  # noqa: E402
+from spring_common.world import World  # noqa: E402
+
+from social_mpc_nav.config import NavConfig, RobotBounds  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 BRINGUP = ROOT / "src" / "spring_bringup"
@@ -54,7 +56,8 @@ MAX_STEPS = 450
 
 def robot_bounds() -> RobotBounds:
     model = RobotModel.from_urdf((BRINGUP / "urdf" / "ari.urdf").read_text())
-    limits = BaseLimits.from_params(yaml.safe_load((BRINGUP / "config/robot/base.yaml").read_text()))
+    base_yaml = (BRINGUP / "config/robot/base.yaml").read_text()
+    limits = BaseLimits.from_params(yaml.safe_load(base_yaml))
     return RobotBounds.from_robot(limits, model.base_radius_m)
 
 
@@ -94,7 +97,8 @@ SOLVERS = {  # name -> MpcParams overrides
 }
 
 
-def groups_of(people: dict[str, PersonState], groups: dict[str, tuple[str, ...]]) -> list[GroupState]:
+def groups_of(people: dict[str, PersonState],
+              groups: dict[str, tuple[str, ...]]) -> list[GroupState]:
     return [GroupState.from_members(g, [people[m] for m in ms if m in people])
             for g, ms in groups.items() if any(m in people for m in ms)]
 
@@ -124,6 +128,7 @@ def run(solver: str, n_people: int, bounds: RobotBounds) -> dict:
 
     nav.solver.solve = timed(nav.solver.solve)
     nav._mpc_people, nav._mpc_groups = timed(nav._mpc_people), timed(nav._mpc_groups)
+    nav._with_people = timed(nav._with_people)  # intimate disks painted into F_obs
     state = np.array(START)
     goal = Goal(Target.POSE, Mode.GO_TO, pose=GOAL)
     people, groups = observe(sim)

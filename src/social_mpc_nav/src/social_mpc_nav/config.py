@@ -147,9 +147,11 @@ class ModeParams:
                 f"modes.guide_wait_distance_m: {self.guide_wait_distance_m!r} must exceed "
                 f"guide_slow_distance_m ({self.guide_slow_distance_m!r})")
         if self.join_target_weight > 1.0:
-            raise ValueError(f"modes.join_target_weight: {self.join_target_weight!r} must be in (0, 1]")
+            raise ValueError(f"modes.join_target_weight: {self.join_target_weight!r} "
+                             "must be in (0, 1]")
         if self.guide_slow_factor > 1.0:
-            raise ValueError(f"modes.guide_slow_factor: {self.guide_slow_factor!r} must be in (0, 1]")
+            raise ValueError(f"modes.guide_slow_factor: {self.guide_slow_factor!r} "
+                             "must be in (0, 1]")
 
 
 @dataclass(frozen=True)

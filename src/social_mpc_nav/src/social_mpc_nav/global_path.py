@@ -70,16 +70,18 @@ class GlobalPlanner:
         return self._cache
 
     def check_goal(self, mask: Grid, goal_xy: tuple[float, float]) -> None:
-        """Raise `PlanningError` (``invalid``) if the goal is off the map, in or too near an obstacle."""
+        """Raise `PlanningError` (``invalid``) if the goal is off the map, in or too near an
+        obstacle."""
         grid, coarse, dist = self._prepare(mask)
         r, c = grid.world_to_cell(*goal_xy)
+        where = f"goal ({goal_xy[0]:.2f}, {goal_xy[1]:.2f})"
         if not (0 <= r < coarse.shape[0] and 0 <= c < coarse.shape[1]):
-            raise PlanningError("invalid", f"goal ({goal_xy[0]:.2f}, {goal_xy[1]:.2f}) is off the map")
+            raise PlanningError("invalid", f"{where} is off the map")
         if coarse[r, c] or mask.value(*goal_xy, outside=1.0):
-            raise PlanningError("invalid", f"goal ({goal_xy[0]:.2f}, {goal_xy[1]:.2f}) is inside an obstacle")
+            raise PlanningError("invalid", f"{where} is inside an obstacle")
         if dist[r, c] < self.radius:
             raise PlanningError(
-                "invalid", f"goal ({goal_xy[0]:.2f}, {goal_xy[1]:.2f}) is {dist[r, c]:.2f} m from an "
+                "invalid", f"{where} is {dist[r, c]:.2f} m from an "
                 f"obstacle, closer than the robot's radius {self.radius:.2f} m")
 
     def plan(self, mask: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]) -> Path:
@@ -106,7 +108,8 @@ class GlobalPlanner:
         t = np.ma.filled(tt.astype(float), np.inf)
         if not math.isfinite(t[sr, sc]):
             raise PlanningError(
-                "unreachable", f"no free path from the robot ({start_xy[0]:.2f}, {start_xy[1]:.2f}) "
+                "unreachable",
+                f"no free path from the robot ({start_xy[0]:.2f}, {start_xy[1]:.2f}) "
                 f"to the goal ({goal_xy[0]:.2f}, {goal_xy[1]:.2f})")
         cells = _descend(t, (sr, sc), (gr, gc))
         points = np.array([grid.cell_to_world(r, c) for r, c in cells])
@@ -137,7 +140,8 @@ class GlobalPlanner:
     def visible(self, mask: Grid, a_xy: tuple[float, float], b_xy: tuple[float, float]) -> bool:
         """Whether the segment a-b keeps the robot's radius from every obstacle."""
         grid, _, dist = self._prepare(mask)
-        return line_of_sight(dist >= self.radius, grid.world_to_cell(*a_xy), grid.world_to_cell(*b_xy))
+        return line_of_sight(dist >= self.radius, grid.world_to_cell(*a_xy),
+                             grid.world_to_cell(*b_xy))
 
 
 def _descend(t: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -> list[tuple[int, int]]:

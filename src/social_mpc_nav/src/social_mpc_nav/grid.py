@@ -69,7 +69,8 @@ def occupied_mask(occupancy: np.ndarray, threshold: int = 50, unknown_occupied: 
 
 
 def distance_to_obstacles(mask: np.ndarray, resolution_m: float) -> np.ndarray:
-    """Exact Euclidean distance (m) from every cell to the nearest obstacle cell (0 on obstacles)."""
+    """Exact Euclidean distance (m) from every cell to the nearest obstacle cell (0 on
+    obstacles)."""
     if not mask.any():
         return np.full(mask.shape, np.inf)
     return ndimage.distance_transform_edt(~mask) * resolution_m
@@ -103,7 +104,8 @@ def bilinear(xp, data, origin, resolution_m, x, y):
 
 
 def window(grid: Grid, cx: float, cy: float, shape: tuple[int, int], fill: float) -> Grid:
-    """A fixed-shape sub-grid centred near (cx, cy), aligned with ``grid``'s cells; ``fill`` outside."""
+    """A fixed-shape sub-grid centred near (cx, cy), aligned with ``grid``'s cells; ``fill``
+    outside."""
     h, w = shape
     r_c, c_c = grid.world_to_cell(cx, cy)
     r0, c0 = r_c - h // 2, c_c - w // 2
@@ -117,7 +119,8 @@ def window(grid: Grid, cx: float, cy: float, shape: tuple[int, int], fill: float
                 grid.resolution_m)
 
 
-def resample(src: Grid, pose_xyyaw: tuple[float, float, float], like: Grid, fill: float) -> np.ndarray:
+def resample(src: Grid, pose_xyyaw: tuple[float, float, float], like: Grid,
+             fill: float) -> np.ndarray:
     """``src`` (in a frame whose pose in map is ``pose_xyyaw``) resampled onto ``like``'s cells.
 
     Nearest neighbour; cells of ``like`` outside ``src`` get ``fill``. Used to bring the

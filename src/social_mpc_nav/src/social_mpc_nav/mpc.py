@@ -155,10 +155,10 @@ class _SolverBase:
         """A fixed-shape window of ``F_obs`` near (x, y), recut only when the robot moved away from
         its centre or the map changed (outside the map counts as an obstacle)."""
         shape = (int(round(self.params.window_m / obstacles.resolution_m)),) * 2
-        w = self._window
+        w, far = self._window, self.params.window_recentre_m
         if (w is None or self._window_key is not obstacles or w.shape != shape
-                or abs(x - (w.origin_x + 0.5 * w.shape[1] * w.resolution_m)) > self.params.window_recentre_m
-                or abs(y - (w.origin_y + 0.5 * w.shape[0] * w.resolution_m)) > self.params.window_recentre_m):
+                or abs(x - (w.origin_x + 0.5 * w.shape[1] * w.resolution_m)) > far
+                or abs(y - (w.origin_y + 0.5 * w.shape[0] * w.resolution_m)) > far):
             w = window(obstacles, x, y, shape, fill=float(obstacles.data.max(initial=0.0)))
             self._window, self._window_key = w, obstacles
             self._on_new_window(w)
@@ -195,7 +195,8 @@ class FastSolver(_SolverBase):
                 z = jnp.clip(z - lr * mh / (jnp.sqrt(vh) + 1e-6), lo, hi)
                 return z, m, v
 
-            z, _, _ = jax.lax.fori_loop(0, iters, body, (z0, jnp.zeros_like(z0), jnp.zeros_like(z0)))
+            zeros = jnp.zeros_like(z0)
+            z, _, _ = jax.lax.fori_loop(0, iters, body, (z0, zeros, zeros))
             return z, cost_z(z, *args)
 
         def starts(warm_z, pose, goal, lo, hi):
@@ -305,11 +306,12 @@ class ReferenceSolver(_SolverBase):
         if self.params.reference_social == "grid":
             soc = self.social_grid(problem)
             self.last_social_grid = soc
-            args = (*head, jnp.asarray(soc.data, f32), jnp.asarray([soc.origin_x, soc.origin_y], f32),
-                    f32(soc.resolution_m), *tail)
+            args = (*head, jnp.asarray(soc.data, f32),
+                    jnp.asarray([soc.origin_x, soc.origin_y], f32), f32(soc.resolution_m), *tail)
             vg = self._vg
         else:
-            args = (*head, jnp.asarray(problem.people, f32), jnp.asarray(problem.groups, f32), *tail)
+            args = (*head, jnp.asarray(problem.people, f32), jnp.asarray(problem.groups, f32),
+                    *tail)
             vg = self._vg_pred
         n = self.params.horizon_steps
 

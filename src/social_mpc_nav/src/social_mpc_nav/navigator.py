@@ -170,7 +170,8 @@ class Navigator:
             return Outcome(Status.INVALID_GOAL, f"non-finite pose or timeout: pose={goal.pose}, "
                            f"timeout={goal.timeout_s}")
         if goal.timeout_s < 0:
-            return Outcome(Status.INVALID_GOAL, f"timeout {goal.timeout_s} s is negative (0 = none)")
+            return Outcome(Status.INVALID_GOAL,
+                           f"timeout {goal.timeout_s} s is negative (0 = none)")
         if obs.static_mask is None:
             return Outcome(Status.FAILED, "no map received yet on /map")
         if goal.mode == Mode.FOLLOW and goal.target != Target.PERSON:
@@ -191,7 +192,8 @@ class Navigator:
                 return Outcome(Status.INVALID_GOAL,
                                f"unknown group '{goal.target_id}'; tracked groups: {known}")
         if obs.robot is None:
-            return Outcome(Status.FAILED, "the robot's pose (TF map -> base_footprint) is unavailable")
+            return Outcome(Status.FAILED,
+                           "the robot's pose (TF map -> base_footprint) is unavailable")
         return None
 
     def _needs_approach(self, goal: Goal) -> bool:
@@ -213,7 +215,8 @@ class Navigator:
             what = "robot pose (TF)" if obs.robot is None else "map"
             self.t_stale = obs.t_s if self.t_stale is None else self.t_stale
             if obs.t_s - self.t_stale > cfg.node.stale_abort_s:
-                return self._end(Status.FAILED, f"no fresh {what} for {obs.t_s - self.t_stale:.1f} s")
+                return self._end(Status.FAILED,
+                                 f"no fresh {what} for {obs.t_s - self.t_stale:.1f} s")
             return self._stop(phase=f"waiting for {what}")
         self.t_stale = None
         seen = obs
@@ -242,7 +245,8 @@ class Navigator:
             return self._end(Status.UNREACHABLE, f"no progress towards {self._target_name()} for "
                              f"{cfg.modes.stuck_timeout_s:.0f} s ({dist:.2f} m left)", dist)
         pos_err = math.hypot(final[0] - obs.robot[0], final[1] - obs.robot[1])
-        tol = cfg.modes.join_tolerance_m if self._needs_approach(goal) else cfg.modes.goal_tolerance_m
+        tol = (cfg.modes.join_tolerance_m if self._needs_approach(goal)
+               else cfg.modes.goal_tolerance_m)
         if goal.mode == Mode.FOLLOW:
             tol = 0.25
         if pos_err < tol or (self.rotating and pos_err < 2 * tol):
@@ -265,7 +269,8 @@ class Navigator:
             status = Status.INVALID_GOAL if err.kind == "invalid" else Status.UNREACHABLE
             return self._end(status, str(err), dist)
         is_final = math.hypot(target[0] - final[0], target[1] - final[1]) < 1e-6
-        mpc_goal = np.array([target[0], target[1], final[2], 1.0 if (is_final and heading) else 0.0])
+        mpc_goal = np.array([target[0], target[1], final[2],
+                             1.0 if (is_final and heading) else 0.0])
         people = self._mpc_people(obs)
         groups = self._mpc_groups(obs)
         problem = Problem(np.asarray(obs.robot, float), self.u_prev.copy(), mpc_goal, people,
@@ -452,7 +457,8 @@ class Navigator:
         rx, ry = obs.robot[:2]
         groups = sorted(self._all_groups(obs), key=lambda g: math.hypot(g.cx - rx, g.cy - ry))
         groups = groups[: self.cfg.mpc.max_groups]
-        packed = social.pack_groups(groups, self.cfg.mpc.max_groups, self.cfg.social.group_sigma_scale)
+        packed = social.pack_groups(groups, self.cfg.mpc.max_groups,
+                                    self.cfg.social.group_sigma_scale)
         if self.goal.target == Target.GROUP and self._release_targets(obs):
             for i, g in enumerate(groups):
                 if g.id == self.goal.target_id:

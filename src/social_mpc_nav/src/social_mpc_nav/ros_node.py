@@ -26,13 +26,13 @@ from scipy import ndimage
 from spring_common.people import Posture
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_base_limits, load_frames, load_robot_model
-from spring_nvb_msgs.msg import NavigateAction, NavigateFeedback, NavigateGoal, NavigateResult
 
 from social_mpc_nav import social
 from social_mpc_nav.config import NavConfig, RobotBounds
 from social_mpc_nav.grid import Grid, obstacle_cost, occupied_mask, resample, window
 from social_mpc_nav.navigator import Goal, Mode, Navigator, Observation, Outcome, Status, Target
 from social_mpc_nav.social import PersonState
+from spring_nvb_msgs.msg import NavigateAction, NavigateFeedback, NavigateGoal, NavigateResult
 
 MAP_TOPICS = ("local_static_raw_map", "obstacle_map", "local_map", "local_static_cost_map",
               "local_social_cost_map", "global_map")
@@ -98,8 +98,9 @@ class SocialMpcNode:
         self.server.start()
         rospy.Timer(rospy.Duration(1.0 / self.cfg.node.map_rate_hz), self._on_map_timer)
         rospy.Timer(rospy.Duration(1.0 / self.cfg.node.rate_hz), self._on_idle_timer)
+        b = self.bounds
         rospy.loginfo(f"social_mpc: ready ({self.cfg.mpc.solver} solver, base radius "
-                      f"{self.bounds.radius_m:.2f} m, v in [{self.bounds.v_min}, {self.bounds.v_max}])")
+                      f"{b.radius_m:.2f} m, v in [{b.v_min}, {b.v_max}])")
 
     # -- inputs ----------------------------------------------------------------------------
     def _on_map(self, msg: OccupancyGrid) -> None:
@@ -117,7 +118,8 @@ class SocialMpcNode:
                     mask.origin_x, mask.origin_y, mask.resolution_m)
         with self.lock:
             self.static_mask, self.static_cost, self.obstacles = mask, cost, cost
-        dilated = ndimage.distance_transform_edt(~mask.data) * mask.resolution_m < self.bounds.radius_m
+        dist = ndimage.distance_transform_edt(~mask.data) * mask.resolution_m
+        dilated = dist < self.bounds.radius_m
         self.map_pubs["global_map"].publish(grid_to_msg(mask, 100.0 * dilated, self.frames.map,
                                                         rospy.Time.now()))
         rospy.loginfo(f"social_mpc: map {grid.data.shape[1]}x{grid.data.shape[0]} at "
@@ -235,7 +237,8 @@ class SocialMpcNode:
         pub["obstacle_map"].publish(grid_to_msg(local, 100.0 * dyn_occ, frame, stamp))
         pub["local_map"].publish(grid_to_msg(local, 100.0 * (raw | dyn_occ), frame, stamp))
         cost = obstacle_cost(static_occ, res, margin)
-        pub["local_static_cost_map"].publish(grid_to_msg(local, 100.0 * cost / margin, frame, stamp))
+        pub["local_static_cost_map"].publish(grid_to_msg(local, 100.0 * cost / margin, frame,
+                                                         stamp))
         people = social.pack_people(list(obs.people.values()), max(len(obs.people), 1),
                                     self.cfg.social.sitting_scale)
         groups = social.pack_groups(self.navigator._all_groups(obs), max(len(obs.groups), 1),
@@ -276,7 +279,8 @@ class SocialMpcNode:
                            f"{msg.mode} (target 0..2, mode 0..3)")
         pose = (msg.pose.x, msg.pose.y, msg.pose.theta)
         if not all(math.isfinite(v) for v in (*pose, msg.timeout)):
-            return Outcome(Status.INVALID_GOAL, f"non-finite pose ({pose[0]}, {pose[1]}, {pose[2]}) "
+            return Outcome(Status.INVALID_GOAL,
+                           f"non-finite pose ({pose[0]}, {pose[1]}, {pose[2]}) "
                            f"or timeout {msg.timeout}")
         frame = msg.frame_id or self.frames.map
         uses_pose = target == Target.POSE or mode == Mode.GUIDE

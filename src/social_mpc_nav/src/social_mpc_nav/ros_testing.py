@@ -15,10 +15,10 @@ import actionlib
 import rospy
 import tf2_ros
 from geometry_msgs.msg import Twist
-from hri_msgs.msg import IdsList
 from spring_common.testing import wait_for
 from std_msgs.msg import String
 
+from hri_msgs.msg import IdsList
 from spring_nvb_msgs.msg import NavigateAction, NavigateGoal
 
 TF_ERRORS = (tf2_ros.LookupException, tf2_ros.ConnectivityException,

@@ -190,7 +190,8 @@ def personal_space_prepared(xp, px, py, pp):
 
 
 def personal_space(xp, px, py, people, params: SocialParams):
-    """Personal-space cost of each person at each point: points (...,) vs people (P, 8) -> (..., P)."""
+    """Personal-space cost of each person at each point: points (...,) vs people (P, 8) ->
+    (..., P)."""
     return personal_space_prepared(xp, px, py, prepare_people(xp, people, params))
 
 
@@ -207,7 +208,8 @@ def group_space_prepared(xp, px, py, gg):
 
 
 def group_space(xp, px, py, groups, params: SocialParams):
-    """Group-space cost ``w_g exp(-d / (sqrt(2) sigma_m))``: points (...,) vs groups (G, 6) -> (..., G)."""
+    """Group-space cost ``w_g exp(-d / (sqrt(2) sigma_m))``: points (...,) vs groups (G, 6) ->
+    (..., G)."""
     return group_space_prepared(xp, px, py, prepare_groups(xp, groups, params))
 
 

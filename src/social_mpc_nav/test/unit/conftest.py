@@ -7,11 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from social_mpc_nav.grid import Grid, obstacle_cost
 from spring_common.robot_model import BaseLimits, RobotModel
 from spring_common.world import load_world
 
 from social_mpc_nav.config import NavConfig, RobotBounds
-from social_mpc_nav.grid import Grid, obstacle_cost
 
 BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
 
@@ -19,7 +19,8 @@ BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
 @pytest.fixture(scope="session")
 def bounds() -> RobotBounds:
     model = RobotModel.from_urdf((BRINGUP / "urdf" / "ari.urdf").read_text())
-    limits = BaseLimits.from_params(yaml.safe_load((BRINGUP / "config/robot/base.yaml").read_text()))
+    base_yaml = (BRINGUP / "config/robot/base.yaml").read_text()
+    limits = BaseLimits.from_params(yaml.safe_load(base_yaml))
     return RobotBounds.from_robot(limits, model.base_radius_m)
 
 
@@ -56,5 +57,6 @@ def _box_world(width_m: float = 8.0, height_m: float = 6.0, res: float = 0.05,
     mask[:2, :] = mask[-2:, :] = mask[:, :2] = mask[:, -2:] = True
     ox, oy = -width_m / 2, -height_m / 2
     for x0, y0, x1, y1 in blocks:
-        mask[int((y0 - oy) / res):int((y1 - oy) / res), int((x0 - ox) / res):int((x1 - ox) / res)] = True
+        rows = slice(int((y0 - oy) / res), int((y1 - oy) / res))
+        mask[rows, int((x0 - ox) / res):int((x1 - ox) / res)] = True
     return Grid(mask, ox, oy, res)

@@ -6,9 +6,7 @@ import math
 
 import numpy as np
 import pytest
-
 from social_mpc_nav.approach import approach_pose
-from social_mpc_nav.config import ApproachParams, PlannerParams
 from social_mpc_nav.global_path import GlobalPlanner, PlanningError
 from social_mpc_nav.social import (
     GroupState,
@@ -18,6 +16,8 @@ from social_mpc_nav.social import (
     pack_people,
     social_cost,
 )
+
+from social_mpc_nav.config import PlannerParams
 
 
 def f_soc(x, y, people, groups, config):

@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-
 from social_mpc_nav.grid import Grid, bilinear, obstacle_cost, resample, window
 from social_mpc_nav.model import rollout, step
 

@@ -7,18 +7,19 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-
-from social_mpc_nav.config import MpcParams
 from social_mpc_nav.grid import Grid, obstacle_cost
 from social_mpc_nav.model import step
 from social_mpc_nav.mpc import FastSolver, Problem, ReferenceSolver, control_box
 from social_mpc_nav.social import PersonState, pack_groups, pack_people
 
+from social_mpc_nav.config import MpcParams
+
 SOLVERS = [FastSolver, ReferenceSolver]
 
 
 def cost_grid(mask: Grid, bounds, config) -> Grid:
-    return Grid(obstacle_cost(mask.data, mask.resolution_m, bounds.radius_m + config.mpc.inflation_m),
+    margin = bounds.radius_m + config.mpc.inflation_m
+    return Grid(obstacle_cost(mask.data, mask.resolution_m, margin),
                 mask.origin_x, mask.origin_y, mask.resolution_m)
 
 
@@ -47,7 +48,8 @@ def test_reaches_a_goal_in_free_space_within_bounds(cls, box_world, bounds, conf
     solver = cls(config.mpc, config.social, bounds)
     states, controls = closed_loop(solver, obstacles, (-2.5, -1.0, 0.5), (2.5, 1.5, 0.0), config)
     assert math.hypot(states[-1, 0] - 2.5, states[-1, 1] - 1.5) < 0.1
-    assert controls[:, 0].max() <= bounds.v_max + 1e-9 and controls[:, 0].min() >= bounds.v_min - 1e-9
+    assert controls[:, 0].max() <= bounds.v_max + 1e-9
+    assert controls[:, 0].min() >= bounds.v_min - 1e-9
     assert np.abs(controls[:, 1]).max() <= bounds.omega_max + 1e-9
     dv = np.abs(np.diff(np.vstack([[0, 0], controls]), axis=0))
     assert dv[:, 0].max() <= bounds.accel_lin * config.mpc.dt_s + 1e-6

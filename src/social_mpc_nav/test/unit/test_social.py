@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-
 from social_mpc_nav.social import (
     GroupState,
     PersonState,
@@ -25,7 +24,8 @@ P = SocialParams()
 
 
 def extent(person: PersonState, direction: float, level: float = 0.2) -> float:
-    """Distance from the person along ``direction`` (map angle) where the cost falls to ``level``."""
+    """Distance from the person along ``direction`` (map angle) where the cost falls to
+    ``level``."""
     r = np.linspace(0.0, 5.0, 5001)
     x, y = person.x + r * math.cos(direction), person.y + r * math.sin(direction)
     f = personal_space(np, x, y, pack_people([person], 1), P)[:, 0]

@@ -1,0 +1,123 @@
+"""The navigation behaviours on a simulated unicycle: goals near people, people in the way,
+people leaving the camera's view (memory), someone walking up to the robot, GUIDE's look-back."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from social_mpc_nav.grid import Grid, obstacle_cost
+from social_mpc_nav.navigator import Goal, Mode, Navigator, Observation, Status, Target
+from social_mpc_nav.social import PersonState
+
+DT = 0.1
+
+
+@pytest.fixture()
+def hall(box_world, bounds, config):
+    """(mask, F_obs) of an empty 10 m x 8 m hall."""
+    mask = box_world(10.0, 8.0)
+    cost = obstacle_cost(mask.data, mask.resolution_m, bounds.radius_m + config.mpc.inflation_m)
+    return mask, Grid(cost, mask.origin_x, mask.origin_y, mask.resolution_m)
+
+
+def simulate(config, bounds, hall, robot, goal, people, seen=lambda t, pid: True,
+             steps=400):
+    """Closed loop at 10 Hz; ``seen(t, id)`` says whether a person is observed at time t.
+    Returns (outcome, trace of (t, x, y, yaw, command))."""
+    nav = Navigator(config, bounds)
+    x, t, trace = list(robot), 0.0, []
+
+    def obs():
+        visible = {p.id: p for p in people if seen(t, p.id)}
+        return Observation(t, tuple(x), visible, {}, *hall)
+
+    rejected = nav.start(goal, obs())
+    if rejected is not None:
+        return rejected, trace
+    for _ in range(steps):
+        cmd = nav.step(obs())
+        trace.append((t, *x, cmd))
+        if cmd.outcome is not None:
+            return cmd.outcome, trace
+        x = [x[0] + DT * cmd.v * math.cos(x[2]), x[1] + DT * cmd.v * math.sin(x[2]),
+             x[2] + DT * cmd.omega]
+        t += DT
+    return None, trace
+
+
+def closest(trace, person) -> float:
+    return min(math.hypot(x - person.x, y - person.y) for _, x, y, _, _ in trace)
+
+
+def test_a_goal_in_front_of_a_person_is_reached(config, bounds, hall):
+    # 1.2 m in front of a standing person facing the goal: their space is released near it
+    person = PersonState(0.2, 0.0, math.pi, id="p")
+    out, trace = simulate(config, bounds, hall, (-3.0, 1.5, 0.0),
+                          Goal(Target.POSE, Mode.GO_TO, pose=(-1.0, 0.0, 0.0)), [person])
+    assert out is not None and out.status == Status.SUCCEEDED, out
+    assert closest(trace, person) - bounds.radius_m >= config.modes.intimate_radius_m
+
+
+def test_a_person_in_the_way_is_passed_around(config, bounds, hall):
+    person = PersonState(0.0, 0.0, math.pi, id="p")  # on the straight line, facing the robot
+    out, trace = simulate(config, bounds, hall, (-3.0, 0.0, 0.0),
+                          Goal(Target.POSE, Mode.GO_TO, pose=(3.0, 0.0, 0.0)), [person])
+    assert out.status == Status.SUCCEEDED, out
+    assert closest(trace, person) - bounds.radius_m >= config.modes.intimate_radius_m
+
+
+def test_a_target_out_of_view_is_remembered_for_memory_s(config, bounds, hall):
+    person = PersonState(4.0, 0.0, math.pi, id="p")  # 7 m away: more than memory_s of driving
+    goal = Goal(Target.PERSON, Mode.JOIN, target_id="p")
+    blink = config.modes.memory_s - 1.5  # unseen for a while, then seen again
+    out, _ = simulate(config, bounds, hall, (-4.2, 0.5, 0.0), goal, [person],
+                      seen=lambda t, pid: not 0.5 < t < 0.5 + blink)
+    assert out.status == Status.SUCCEEDED, out
+    out, trace = simulate(config, bounds, hall, (-4.2, 0.5, 0.0), goal, [person],
+                          seen=lambda t, pid: t < 0.5)
+    assert out.status == Status.TARGET_LOST
+    assert "lost person 'p': not seen for" in out.message
+    assert trace[-1][0] == pytest.approx(0.5 + config.modes.memory_s, abs=0.25)
+
+
+def test_someone_walking_up_makes_the_robot_step_back(config, bounds, hall):
+    # the person stands 0.5 m ahead (inside their intimate space plus the robot's radius)
+    person = PersonState(0.5, 0.0, math.pi, id="p")
+    out, trace = simulate(config, bounds, hall, (0.0, 0.0, 0.0),
+                          Goal(Target.POSE, Mode.GO_TO, pose=(3.0, 0.3, 0.0)), [person], steps=30)
+    dists = [math.hypot(x - person.x, y - person.y) for _, x, y, _, _ in trace]
+    assert min(dists) >= dists[0] - 1e-6  # never closer
+    assert dists[-1] > dists[0] + 0.1  # and away
+
+
+def test_guide_looks_back_for_the_person_then_loses_them(config, bounds, hall):
+    person = PersonState(-3.0, 0.0, 0.0, id="g")  # behind the robot, then out of view
+    goal = Goal(Target.POSE, Mode.GUIDE, target_id="g", pose=(3.0, 0.0, 0.0))
+    out, trace = simulate(config, bounds, hall, (-2.0, 0.0, 0.0), goal, [person],
+                          seen=lambda t, pid: t < 0.2, steps=300)
+    looking = [(t, cmd) for t, _, _, _, cmd in trace
+               if cmd.phase == "looking for the guided person"]
+    assert looking, "never looked back"
+    assert looking[0][0] == pytest.approx(0.2 + config.modes.memory_s, abs=0.3)
+    assert all(cmd.v == 0.0 for _, cmd in looking)
+    assert any(abs(cmd.omega) > 0.1 for _, cmd in looking)
+    assert out.status == Status.TARGET_LOST, out
+    assert trace[-1][0] == pytest.approx(0.2 + 3 * config.modes.memory_s, abs=0.3)
+
+
+def test_bad_goals(config, bounds, hall):
+    nav = Navigator(config, bounds)
+    obs = Observation(0.0, (0.0, 0.0, 0.0), {}, {}, *hall)
+    cases = [
+        (Goal(Target.PERSON, Mode.JOIN, target_id="x"), Status.INVALID_GOAL, "unknown person 'x'"),
+        (Goal(Target.POSE, Mode.GO_TO, pose=(math.nan, 0, 0)), Status.INVALID_GOAL, "non-finite"),
+        (Goal(Target.POSE, Mode.GO_TO, pose=(4.95, 0.0, 0.0)), Status.INVALID_GOAL, "obstacle"),
+        (Goal(Target.POSE, Mode.GUIDE, pose=(1.0, 0.0, 0.0)), Status.INVALID_GOAL, "GUIDE needs"),
+    ]
+    for goal, status, text in cases:
+        out = nav.start(goal, obs)
+        assert out is not None and out.status == status and text in out.message, (goal, out)
+    no_map = Observation(0.0, (0.0, 0.0, 0.0))
+    out = nav.start(Goal(Target.POSE, Mode.GO_TO, pose=(1.0, 0.0, 0.0)), no_map)
+    assert out.status == Status.FAILED and "no map" in out.message

@@ -11,7 +11,8 @@ Modes:
   (`approach.approach_pose`), recomputed as people move, then face the target.
 - FOLLOW a person: keep ``follow_distance_m`` from them, facing them, until preempted or the
   timeout (which ends the goal with SUCCEEDED: it is the requested duration).
-- GUIDE a person to a pose: go to the pose, slower when they fall behind, waiting when far.
+- GUIDE a person to a pose: go to the pose, slower when they fall behind, waiting when far;
+  when they have been out of the camera's view for ``memory_s``, stop and turn to look for them.
 
 Memory: the head camera sees a narrow cone, so people (the target above all) drop out of view
 while the robot turns or goes around someone. A person out of view stays in the scene at their
@@ -145,7 +146,7 @@ class Navigator:
         self.memory, self.group_memory = {}, {}
         obs = self._remember(obs)
         self.t_start = self.t_progress = self.target_last_seen = obs.t_s
-        if goal.target == Target.POSE and goal.mode != Mode.FOLLOW:
+        if goal.target == Target.POSE or goal.mode == Mode.GUIDE:
             try:
                 self.planner.check_goal(obs.static_mask, goal.pose[:2])
                 if obs.robot is not None:
@@ -201,6 +202,8 @@ class Navigator:
 
     def _target_name(self) -> str:
         g = self.goal
+        if g.mode == Mode.GUIDE:
+            return f"the pose (guiding '{g.target_id}')"
         return {Target.PERSON: f"person '{g.target_id}'", Target.GROUP: f"group '{g.target_id}'",
                 Target.POSE: "the pose"}[g.target]
 
@@ -316,7 +319,8 @@ class Navigator:
             return None
         limit = self.cfg.modes.memory_s * (3.0 if goal.mode == Mode.GUIDE else 1.0)
         if obs.t_s - self.target_last_seen > limit:
-            name = self._target_name() if goal.target != Target.POSE else f"'{goal.target_id}'"
+            kind = "group" if goal.target == Target.GROUP else "person"
+            name = f"{kind} '{goal.target_id}'"
             return self._end(Status.TARGET_LOST, f"lost {name}: not seen for "
                              f"{obs.t_s - self.target_last_seen:.1f} s")
         return None
@@ -509,12 +513,19 @@ class Navigator:
         return out
 
     def _guide_limit(self, obs: Observation, v: float) -> float:
+        """GUIDE: slower when the person has fallen behind (farther from the goal than the robot)
+        by more than ``guide_slow_distance_m``, stopped (waiting, not stuck) beyond
+        ``guide_wait_distance_m``."""
         goal = self.goal
         if goal.mode != Mode.GUIDE or goal.target_id not in obs.people:
             return v
-        p = obs.people[goal.target_id]
-        d = math.hypot(p.x - obs.robot[0], p.y - obs.robot[1])
+        p, (rx, ry, _) = obs.people[goal.target_id], obs.robot
+        gx, gy = goal.pose[:2]
+        if math.hypot(p.x - gx, p.y - gy) <= math.hypot(rx - gx, ry - gy):
+            return v  # the person is ahead: nothing to wait for
+        d = math.hypot(p.x - rx, p.y - ry)
         if d > self.cfg.modes.guide_wait_distance_m:
+            self.t_progress = obs.t_s
             return 0.0
         if d > self.cfg.modes.guide_slow_distance_m:
             return min(v, self.cfg.modes.guide_slow_factor * self.bounds.v_max)

@@ -1,7 +1,8 @@
 # Test world of nav_people.test (schema: spring_bringup/worlds/README.md). An open hall 12 m x 8 m:
 # w1 paces the line y = 0.5 between x = -2.5 and 2.5 (head-on with the robot crossing the hall),
 # f1 walks a loop around the hall (the person to follow), and a walled pen in the north-east
-# whose inside is free but cannot be reached (UNREACHABLE).
+# whose inside is free but cannot be reached (UNREACHABLE); s1 stands in the south-west corner
+# (the person to guide, who does not follow).
 name: nav_people
 bounds: [-6.0, -4.0, 6.0, 4.0]
 resolution: 0.05
@@ -17,3 +18,5 @@ people:
   - id: f1
     pose: [-3.5, -2.5, 0.0]
     motion: {type: waypoints, waypoints: [[3.0, -2.5], [3.0, 2.2], [-3.5, 2.2], [-3.5, -2.5]], speed_mps: 0.5, loop: true}
+  - id: s1
+    pose: [-5.2, -3.3, 0.0]

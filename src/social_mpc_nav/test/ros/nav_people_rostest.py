@@ -87,6 +87,29 @@ class NavPeople(unittest.TestCase):
         self.assertEqual(self.trace.collisions_since(t0), [])
         self.stopped_after(t1)
 
+    def test_02b_guide_waits_for_a_person_who_falls_behind(self):
+        P, GUIDE = NavigateGoal.TARGET_PERSON, NavigateGoal.MODE_GUIDE
+        res, _ = self.nav.run(20.0, target_type=P, mode=GUIDE, target_id="s1",
+                              pose=(4.0, 2.0, 0.0))
+        self.assertEqual(res.status, NavigateResult.INVALID_GOAL, res.message)
+        self.assertIn("inside an obstacle", res.message)
+        res, _ = self.nav.run(60.0, target_type=P, mode=GUIDE, target_id="s1",
+                              pose=(-3.9, -3.3, 0.0), timeout=50.0)
+        self.assertEqual(res.status, NavigateResult.SUCCEEDED, res.message)
+        # s1 stays where it is: the robot slows down, then waits guide_wait_distance_m away
+        res, t0 = self.nav.run(60.0, target_type=P, mode=GUIDE, target_id="s1",
+                               pose=(2.0, -3.3, 0.0), timeout=15.0)
+        self.assertEqual(res.status, NavigateResult.TIMED_OUT, res.message)
+        s1 = self.trace.person_at("s1", rospy.get_time(), 0.5)
+        x, y, _ = self.trace.pose()
+        gap = math.hypot(x - s1[0], y - s1[1])
+        wait = self.params["modes"]["guide_wait_distance_m"]
+        print(f"guide: waited {gap:.2f} m from s1")
+        self.assertGreater(gap, self.params["modes"]["guide_slow_distance_m"])
+        self.assertLess(gap, wait + 0.5)
+        last = [v for t, v, _ in self.trace.cmds_since(t0) if t > t0 + 12.0]
+        self.assertTrue(last and max(abs(v) for v in last) < 0.05, "not waiting for s1")
+
     def test_03_preemption_by_a_new_goal_then_cancel(self):
         other = actionlib.SimpleActionClient("/behaviour/navigate", NavigateAction)
         self.assertTrue(other.wait_for_server(rospy.Duration(10.0)))

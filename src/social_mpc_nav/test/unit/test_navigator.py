@@ -121,3 +121,18 @@ def test_bad_goals(config, bounds, hall):
     no_map = Observation(0.0, (0.0, 0.0, 0.0))
     out = nav.start(Goal(Target.POSE, Mode.GO_TO, pose=(1.0, 0.0, 0.0)), no_map)
     assert out.status == Status.FAILED and "no map" in out.message
+
+
+def test_guide_slows_then_waits_for_a_person_left_behind(config, bounds, hall):
+    person = PersonState(-4.0, 0.0, 0.0, id="g")  # stays where it is, behind the robot
+    goal = Goal(Target.POSE, Mode.GUIDE, target_id="g", pose=(4.0, 0.0, 0.0))
+    out, trace = simulate(config, bounds, hall, (-3.0, 0.0, 0.0), goal, [person], steps=250)
+    assert out is None  # still waiting: not stuck, not lost
+    gaps = [(x - person.x, cmd.v) for _, x, _, _, cmd in trace]
+    slow = [v for gap, v in gaps if config.modes.guide_slow_distance_m + 0.4 < gap  # decelerated
+            < config.modes.guide_wait_distance_m - 0.1]
+    assert slow and max(slow) <= config.modes.guide_slow_factor * bounds.v_max + 1e-9
+    final_gap = gaps[-1][0]
+    assert config.modes.guide_wait_distance_m - 0.1 < final_gap < \
+        config.modes.guide_wait_distance_m + 0.3
+    assert all(v == 0.0 for _, v in gaps[-50:])

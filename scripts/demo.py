@@ -4,8 +4,8 @@
 It starts `roslaunch spring_bringup stack.launch` on its own master (a free port, so it can run
 beside other stacks; the monitor page gets a free port and a fresh token too, printed at start),
 then:
-  1. drives the fake robot with a scripted nav_vel sequence (turn in place, forward, back) while
-     the simulated people walk, printing the robot's pose and who it perceives;
+  1. waits for the fake ARI and the behaviour servers (a missing one is named: the scenario then
+     fails where it needs it, saying so);
   2. runs the interaction manager's scenario (interaction_manager/demo_scenario.py) on the
      world's timeline: a person walks in and looks at the robot -> approach_and_greet; a member
      of the group of three calls the robot -> join_group; someone asks for the reception desk
@@ -53,86 +53,63 @@ def has_node(package: str, node: str) -> bool:
     return (ROOT / "devel" / "lib" / package / node).exists()
 
 
-class DriveScenario:
-    """Drives the fake ARI with a scripted command sequence and reports what it sees."""
-
-    STEPS = [  # (what, linear m/s, angular rad/s, seconds)
-        ("turn left in place", 0.0, 0.8, 4.0),
-        ("drive forward", 0.4, 0.0, 2.5),
-        ("turn right in place", 0.0, -0.8, 4.0),
-        ("drive backward", -0.15, 0.0, 2.0),
-        ("stop", 0.0, 0.0, 1.0),
-    ]
+class StackReady:
+    """Waits for the fake ARI (odometry, people perceived) and the behaviour servers, as the
+    interaction manager sees them (its list_plans service names what each plan lacks)."""
 
     def __init__(self) -> None:
         import rospy
-        from geometry_msgs.msg import Twist
         from nav_msgs.msg import Odometry
-        from std_msgs.msg import String
 
         from hri_msgs.msg import IdsList
 
-        self.rospy, self.Twist = rospy, Twist
+        self.rospy = rospy
         self.odom: Odometry | None = None
-        self.tracked: set[str] = set()
         self.seen: set[str] = set()
-        self.collisions: list[str] = []
-        self.cmd = rospy.Publisher("nav_vel", Twist, queue_size=1)
-        rospy.Subscriber("/odom", Odometry, self._on_odom, queue_size=1)
-        rospy.Subscriber("/humans/persons/tracked", IdsList, self._on_tracked, queue_size=1)
-        rospy.Subscriber("/fake_ari/collision", String, self._on_collision, queue_size=10)
+        self._subs = [
+            rospy.Subscriber("/odom", Odometry, self._on_odom, queue_size=1),
+            rospy.Subscriber("/humans/persons/tracked", IdsList, self._on_tracked, queue_size=1),
+        ]
 
     def _on_odom(self, msg) -> None:
         self.odom = msg
 
     def _on_tracked(self, msg) -> None:
-        self.tracked = set(msg.ids)
-        self.seen |= self.tracked
+        self.seen |= set(msg.ids)
 
-    def _on_collision(self, msg) -> None:
-        self.collisions.append(msg.data)
+    def missing(self) -> list[str]:
+        """The capabilities some plan lacks, as the manager explains them."""
+        from spring_nvb_msgs.srv import ListPlans
 
-    def pose(self) -> tuple[float, float, float]:
-        p = self.odom.pose.pose
-        yaw = 2 * math.atan2(p.orientation.z, p.orientation.w)
-        return p.position.x, p.position.y, yaw
+        listed = self.rospy.ServiceProxy("/interaction_manager/list_plans", ListPlans)()
+        return sorted({m for text in listed.missing_capabilities for m in text.split("; ") if m})
 
-    def run(self) -> list[str]:
-        rospy = self.rospy
-        deadline = time.monotonic() + 60
-        while (self.odom is None or not self.tracked) and time.monotonic() < deadline:
+    def run(self, timeout_s: float = 120.0) -> list[str]:
+        rospy, deadline = self.rospy, time.monotonic() + timeout_s
+        while (self.odom is None or not self.seen) and time.monotonic() < deadline:
             time.sleep(0.1)
         if self.odom is None:
-            return ["no /odom from the fake ARI within 60 s"]
-        start = self.pose()
-        print(
-            f"[demo] robot at x={start[0]:.2f} y={start[1]:.2f} "
-            f"yaw={math.degrees(start[2]):.0f} deg; tracking {sorted(self.tracked)}"
-        )
-        rate = rospy.Rate(10)
-        for what, v, w, duration in self.STEPS:
-            end = time.monotonic() + duration
-            while time.monotonic() < end and not rospy.is_shutdown():
-                msg = self.Twist()
-                msg.linear.x, msg.angular.z = v, w
-                self.cmd.publish(msg)
-                rate.sleep()
-            x, y, yaw = self.pose()
-            print(
-                f"[demo] {what:20s} -> x={x:.2f} y={y:.2f} yaw={math.degrees(yaw):.0f} deg; "
-                f"tracking {sorted(self.tracked)}"
+            return ["no /odom from the fake ARI"]
+        try:
+            rospy.wait_for_service(
+                "/interaction_manager/list_plans", max(deadline - time.monotonic(), 1)
             )
-        failures = []
-        x, y, yaw = self.pose()
-        if math.hypot(x - start[0], y - start[1]) < 0.3:
-            failures.append("the robot did not move as commanded")
-        if not self.seen:
-            failures.append("nobody was ever perceived")
+        except rospy.ROSException:
+            return ["the interaction manager's services did not come up"]
+        missing = self.missing()
+        while missing and time.monotonic() < deadline:  # servers may still be starting (jit)
+            time.sleep(1.0)
+            missing = self.missing()
+        for sub in self._subs:
+            sub.unregister()
+        p = self.odom.pose.pose
+        yaw = math.degrees(2 * math.atan2(p.orientation.z, p.orientation.w))
         print(
-            f"[demo] people perceived during the drive: {sorted(self.seen)}; "
-            f"collisions refused: {len(self.collisions)}"
+            f"[demo] fake ARI up (odom x={p.position.x:.2f} y={p.position.y:.2f} "
+            f"yaw={yaw:.0f} deg), people perceived so far: {sorted(self.seen) or 'nobody'}"
         )
-        return failures
+        print("[demo] behaviour servers: " + ("all there" if not missing else "; ".join(missing)))
+        return missing
 
 
 def monitor_url(rospy, timeout_s: float = 60.0) -> str:
@@ -188,7 +165,7 @@ def main() -> int:
             print(f"[demo] monitor: {url}  overrides token: {token}  (or open {url}#token={token})")
         else:
             print(f"[demo] the monitor page did not come up within 60 s (see {log_path})")
-        steps.append(("drive the fake ARI among walking people", DriveScenario().run()))
+        steps.append(("the fake ARI and the behaviour servers up", StackReady().run()))
         if not has_node("interaction_manager", "demo_scenario.py"):
             steps.append(("waiting-room interaction scenario", ["demo_scenario.py is not built"]))
         else:

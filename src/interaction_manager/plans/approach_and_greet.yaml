@@ -5,7 +5,7 @@ arguments:
   target: null                       # ROS4HRI person id (required)
   greeting: "Hello! I am ARI. How can I help you?"   # what the robot says
   timeout_s: 60.0                    # navigation timeout (s)
-places: [start, with_person, near, to_look, to_wave, look_done, wave_done, done, failed, lost]
+places: [start, with_person, tracking, near, to_look, to_wave, look_done, wave_done, done, failed, lost]
 initial_marking: {start: 1}
 terminal: {done: succeeded, failed: failed, lost: failed}
 transitions:
@@ -17,15 +17,23 @@ transitions:
   - name: approach
     inputs: [start]
     guard: "present(target)"
-    outputs: [with_person]
+    outputs: [with_person, tracking]
     action: {kind: navigate, target_type: person, target_id: "${target}", mode: join,
              timeout: "${timeout_s}"}
     outcomes: {succeeded: near, failed: failed}
     explain: "approaching person ${target}: ${why(target)}"
+  # While approaching, the head follows the person (best effort): they stay in the camera's view.
+  - name: track
+    inputs: [tracking]
+    action: {kind: look_at, target_type: person, target_id: "${target}", track: true,
+             timeout: "${timeout_s}"}
+    outcomes: {succeeded: [], failed: []}
+    explain: "following person ${target} with the head while approaching"
   # Fork: look at the person and wave at the same time (both best effort), join to greet.
   - name: face_person
     inputs: [near]
     outputs: [to_look, to_wave]
+    cancel: [track]
     explain: "near person ${target} (${distance(target)} m): looking and waving"
   - name: look
     inputs: [to_look]

@@ -1,4 +1,6 @@
 # Lead a person to a named place of the world, checking that they follow.
+# A guided person walks beside or behind the robot, often out of its camera's view: not seeing
+# them is "lagging" (distance unknown), not "left"; the plan gives up after give_up_s of it.
 name: guide
 description: Lead a person to a named place of the world, checking that they follow.
 arguments:
@@ -6,10 +8,11 @@ arguments:
   place: null                        # a named place of the world (world file `places`)
   follow_distance_m: 3.0             # farther than this from the robot: not following (m)
   give_up_s: 30.0                    # not following for this long ends the plan (s)
+  wait_at_place_s: 10.0              # arrived without them: wait this long for them (s)
   timeout_s: 120.0                   # navigation timeout (s)
-places: [start, told, guiding, lagging, arrived, done, failed, lost]
+places: [start, told, guiding, lagging, watching, arrived, done, failed]
 initial_marking: {start: 1}
-terminal: {done: succeeded, failed: failed, lost: failed}
+terminal: {done: succeeded, failed: failed}
 transitions:
   - name: unknown_place
     inputs: [start]
@@ -29,7 +32,7 @@ transitions:
     explain: "telling ${person} to follow to the ${place}"
   - name: lead
     inputs: [told]
-    outputs: [guiding]
+    outputs: [guiding, watching]
     action:
       kind: navigate
       target_type: person
@@ -39,6 +42,15 @@ transitions:
       timeout: "${timeout_s}"
     outcomes: {succeeded: arrived, failed: failed}
     explain: "guiding person ${person} to the ${place} at ${place(place)}"
+  # Concurrently: the head keeps the person in the camera's view (they walk beside or behind);
+  # when the look ends (lost from view, head at its limit) it tries again a second later.
+  - name: watch
+    inputs: [watching]
+    after_s: 1.0
+    action: {kind: look_at, target_type: person, target_id: "${person}", track: true,
+             timeout: "${timeout_s}"}
+    outcomes: {succeeded: watching, failed: watching}
+    explain: "keeping an eye on ${person} while guiding"
   - name: person_lagging
     inputs: [guiding]
     guard: "distance(person) > follow_distance_m"
@@ -63,11 +75,6 @@ transitions:
     explain: "arrived at the ${place} with ${person}"
   - name: arrive_alone
     inputs: [arrived, lagging]
+    after_s: "${wait_at_place_s}"
     outputs: [failed]
-    explain: "arrived at the ${place} but ${person} did not follow"
-  - name: person_left
-    event: person_left
-    guard: "event.person == person"
-    inputs: [guiding]
-    outputs: [lost]
-    explain: "person ${person} left while being guided"
+    explain: "arrived at the ${place} but ${person} did not follow (waited ${wait_at_place_s} s)"

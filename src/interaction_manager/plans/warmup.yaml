@@ -9,6 +9,8 @@ knowledge:
   interactions: 0        # interaction plans started so far
   candidate: ""          # person or group the next interaction is for
   place_wanted: ""       # the place asked for by a guide request
+  group_joined: ""       # the group the robot joined last: its members face the robot, close,
+                         # because they talk with it, not because they want a new interaction
 places: [boot, watching, to_greet, to_join, to_guide, idle_stopped, resume, done]
 initial_marking: {boot: 1}
 terminal: {done: succeeded}
@@ -24,7 +26,9 @@ transitions:
     event: wants_to_interact
     inputs: [watching]
     outputs: [to_greet]
-    guard: "not any_plan_running('approach_and_greet', 'join_group', 'guide')"
+    guard: >-
+      not any_plan_running('approach_and_greet', 'join_group', 'guide')
+      and (group_of(event.person) == '' or group_of(event.person) != group_joined)
     set: {candidate: "${event.person}"}
     action: {kind: stop_plan, plan: idle}
     outcomes: {succeeded: idle_stopped, failed: idle_stopped}
@@ -52,7 +56,7 @@ transitions:
     inputs: [to_join, idle_stopped]
     guard: "not any_plan_running('approach_and_greet', 'guide')"
     outputs: [watching]
-    set: {interactions: "${interactions + 1}"}
+    set: {interactions: "${interactions + 1}", group_joined: "${candidate}"}
     action: {kind: start_plan, plan: join_group, args: {group: "${candidate}"}, wait: true}
     outcomes: {succeeded: resume, failed: resume}
     explain: "joining group ${candidate}: one of its members called the robot"

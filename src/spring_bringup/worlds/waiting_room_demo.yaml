@@ -1,11 +1,19 @@
 # The waiting room of waiting_room.yaml with the timeline of the full-stack demo
 # (src/interaction_manager/nodes/demo_scenario.py; owned by interaction_manager).
-# Its events start at t = 30 s, after scripts/demo.py's drive phase, and are spaced so that each
-# interaction can end before the next begins (the manager queues them anyway):
-#   t=30  p7 walks in from the corridor and stops in front of the robot, looking at it
-#         -> approach_and_greet (wants to interact: standing, facing the robot within 2.5 m)
-#   t=60  p2 (group g1) calls the robot -> join_group g1
-#   t=95  p7 asks for the reception desk, then walks there slowly -> guide p7 to reception_desk
+# The robot starts at (-1, 0) facing the doorway; its events start at t = 30 s, once the stack
+# is up (navigation compiles its MPC first), spaced so that each interaction can end before the
+# next begins (the manager would queue them anyway):
+#   t=30  p7 walks in from the corridor and stops 1.9 m in front of the robot, looking at it
+#         -> approach_and_greet p7 (wants to interact: standing, facing the robot within 2.5 m);
+#         at t=50 p7 walks back out
+#   t=60  p2 (group g1) calls the robot, again at t=66 -> join_group g1 (ARI stands in the
+#         group's circle)
+#   t=85  p3, in the group, asks for the reception desk, again at t=91, and walks there
+#         slowly from t=90 (to ARI's right at the desk, where its head camera can see them)
+#         -> guide p3 to reception_desk
+# People are heard only while ARI perceives them (ROS4HRI voices belong to tracks) and its head
+# glances aside now and then (the idle plan): so each request is said twice; the manager acts on
+# the first it hears and ignores the repeat while that interaction runs.
 name: waiting_room_demo
 bounds: [-6.0, -5.0, 6.0, 5.0]
 resolution: 0.05
@@ -60,9 +68,12 @@ groups:
     members: [p2, p3, p4]
 events:
   - {t: 30.0, type: arrive, person: p7}
-  - {t: 30.0, type: walk_to, person: p7, goal: [-0.8, 0.2], speed_mps: 0.9}
-  - {t: 32.0, type: look_at_robot, person: p7, duration_s: 25.0}
+  - {t: 30.0, type: walk_to, person: p7, goal: [0.9, 0.0], speed_mps: 0.9}
+  - {t: 32.0, type: look_at_robot, person: p7, duration_s: 16.0}
+  - {t: 50.0, type: walk_to, person: p7, goal: [5.2, 0.0], speed_mps: 0.9}
+  - {t: 57.0, type: leave, person: p7}
   - {t: 60.0, type: say, person: p2, text: "Excuse me, robot! Could you come over here?"}
-  - {t: 95.0, type: say, person: p7, text: "Could you show me the way to the reception desk?"}
-  - {t: 95.0, type: look_at_robot, person: p7, duration_s: 4.0}
-  - {t: 99.0, type: walk_to, person: p7, goal: [2.0, 2.3], speed_mps: 0.4}
+  - {t: 66.0, type: say, person: p2, text: "Robot, please come over here!"}
+  - {t: 85.0, type: say, person: p3, text: "Could you show me the way to the reception desk?"}
+  - {t: 91.0, type: say, person: p3, text: "Where is the reception desk?"}
+  - {t: 90.0, type: walk_to, person: p3, goal: [3.5, 2.7], speed_mps: 0.5}

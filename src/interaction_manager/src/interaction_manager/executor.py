@@ -118,7 +118,6 @@ class PlanRun:
         self._events: deque[Event] = deque()
         self._outcomes: deque[tuple[str, ActionOutcome]] = deque()
         self._outputs: list[tuple[str, Any]] = []
-        self._last_error = ""
         self._run_id = next(self._ids)
         self._count = itertools.count(1)
         self._functions: dict[str, Callable[..., Any]] = self.kb.functions()
@@ -273,23 +272,26 @@ class PlanRun:
             return
         t = self.net.transition(ra.request.transition)
         assert t.action is not None  # only transitions with actions start requests
+        cause = ""  # why, if this outcome is what ends the run
         if outcome.outcome != "succeeded":
-            self._last_error = f"{ra.request.kind} of transition {t.name!r} {outcome.outcome}" + (
+            cause = f"{ra.request.kind} of transition {t.name!r} {outcome.outcome}" + (
                 f": {outcome.message}" if outcome.message else ""
             )
         self.history.append(
             Firing(now, t.name, f"{ra.request.kind} {outcome.outcome} {outcome.message}".strip())
         )
         self._produce({p: 1 for p in t.action.outcomes[outcome.outcome]}, now)
-        self._check_terminal(now)
+        self._check_terminal(now, cause)
 
-    def _check_terminal(self, now: float) -> None:
+    def _check_terminal(self, now: float, cause: str = "") -> None:
+        """End the run if a terminal place is marked; a failure names ``cause`` (the action
+        outcome that put the token there) or else the place and the latest explanation."""
         reached = {state for p, state in self.net.terminal.items() if self.marking.get(p, 0) > 0}
         if FAILED in reached:
             place = next(
                 p for p, s in self.net.terminal.items() if s == FAILED and self.marking.get(p)
             )
-            self._finish(now, FAILED, self._last_error or f"reached {place}: {self.explanation}")
+            self._finish(now, FAILED, cause or f"reached {place}: {self.explanation}")
         elif SUCCEEDED in reached:
             place = next(
                 p for p, s in self.net.terminal.items() if s == SUCCEEDED and self.marking.get(p)

@@ -4,8 +4,10 @@ and whether they did.
 ``expected_steps(world)`` reads a world's timeline: a ``look_at_robot`` event should lead to
 ``approach_and_greet`` for that person; a ``say`` event that the dialogue stand-in recognises as
 ``call_robot`` from a group member to ``join_group`` for that group, and one recognised as
-``guide_request`` to ``guide`` for the speaker. :class:`ScenarioTracker` is fed the manager's plan
-statuses and attributes each finished run to the first pending step of its plan.
+``guide_request`` to ``guide`` for the speaker; a request repeated before another one (people
+say it again when the robot did not hear them) is one step. :class:`ScenarioTracker` is fed
+the manager's plan statuses and attributes each finished run to the first pending step of its
+plan.
 """
 
 from __future__ import annotations
@@ -53,36 +55,20 @@ def expected_steps(world: Any) -> list[Step]:
     steps: list[Step] = []
     seen_look: set[str] = set()
     for e in sorted(world.events, key=lambda e: e.t):
+        step = None
         if e.type == "look_at_robot" and e.person not in seen_look:
             seen_look.add(e.person)
-            steps.append(
-                Step(
-                    e.t,
-                    "approach_and_greet",
-                    {"target": e.person},
-                    f"t={e.t:g} s: {e.person} looks at the robot",
-                )
-            )
+            why = f"t={e.t:g} s: {e.person} looks at the robot"
+            step = Step(e.t, "approach_and_greet", {"target": e.person}, why)
         elif e.type == "say":
             intent, entities = bot.recognise(e.text)
+            why = f"t={e.t:g} s: {e.person} says {e.text!r}"
             if intent == "call_robot" and e.person in group_of:
-                steps.append(
-                    Step(
-                        e.t,
-                        "join_group",
-                        {"group": group_of[e.person]},
-                        f"t={e.t:g} s: {e.person} says {e.text!r}",
-                    )
-                )
+                step = Step(e.t, "join_group", {"group": group_of[e.person]}, why)
             elif intent == "guide_request" and entities.get("place") in world.places:
-                steps.append(
-                    Step(
-                        e.t,
-                        "guide",
-                        {"person": e.person, "place": entities["place"]},
-                        f"t={e.t:g} s: {e.person} says {e.text!r}",
-                    )
-                )
+                step = Step(e.t, "guide", {"person": e.person, "place": entities["place"]}, why)
+        if step and not (steps and (steps[-1].plan, steps[-1].args) == (step.plan, step.args)):
+            steps.append(step)
     return steps
 
 

@@ -431,3 +431,27 @@ def test_runs_of_one_net_are_independent(port):
     two.step(0.0)
     assert (one.state, two.state) == (SUCCEEDED, RUNNING)
     assert two.marking == {"a": 1}
+
+
+def test_a_failure_names_its_own_cause_not_an_earlier_best_effort_one(port):
+    """A best-effort action that failed and was routed on is not why a later branch fails."""
+    run = PlanRun(
+        net(
+            [
+                {"name": "try", "inputs": ["a"], "action": say("maybe"),
+                 "outcomes": {"succeeded": "b", "failed": "b"}},
+                {"name": "give_up", "inputs": ["b"], "outputs": ["failed"], "event": "quit",
+                 "explain": "gave up on request"},
+            ]
+        ),
+        {},
+        0.0,
+        port,
+    )  # fmt: skip
+    run.step(0.0)
+    run.deliver(port.started[0].request_id, ActionOutcome("failed", "no voice"))
+    run.step(0.1)
+    assert run.state == RUNNING and run.marking["b"] == 1
+    run.post_event(Event("quit"))
+    run.step(0.2)
+    assert (run.state, run.message) == (FAILED, "reached failed: gave up on request")

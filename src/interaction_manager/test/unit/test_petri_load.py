@@ -65,7 +65,7 @@ def test_good_plan_loads():
 def test_shipped_plans_load():
     lib = load_library(PLANS)
     assert set(lib) == {"warmup", "approach_and_greet", "join_group", "guide", "idle"}
-    assert lib["guide"].capabilities == {"/behaviour/navigate", "say"}
+    assert lib["guide"].capabilities == {"/behaviour/navigate", "/behaviour/look_at", "say"}
 
 
 @pytest.mark.parametrize(

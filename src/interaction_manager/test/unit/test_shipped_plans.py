@@ -44,11 +44,13 @@ def test_approach_and_greet_runs_look_and_wave_concurrently(library):
     w.people(p7=person(1.2))
     w.m.start("approach_and_greet", {"target": "p7"}, now=0.0)
     w.step()
-    (nav,) = w.stub.started
+    nav, track = w.stub.started  # the head follows the person during the approach
     assert (nav.kind, nav.params["target_id"], nav.params["mode"]) == ("navigate", "p7", "join")
     assert nav.explanation == "approaching person p7: facing the robot within 2.5 m for 2 s"
+    assert (track.kind, track.params["target_id"], track.params["track"]) == ("look_at", "p7", True)
     w.stub.finish("navigate")
     w.step()
+    assert w.stub.cancelled == [track.request_id]  # near: the tracking gives way to the look
     assert sorted(w.stub.running_kinds()) == ["gesture", "look_at"]  # concurrently
     w.stub.finish("gesture")
     w.step()
@@ -72,7 +74,9 @@ def test_approach_ends_cleanly_when_the_person_leaves(library):
     assert (
         view.state == "failed" and view.message == "reached lost: person p7 left; interaction ended"
     )
-    assert w.stub.cancelled == [w.stub.started[0].request_id]  # the navigation was cancelled
+    # the navigation and the head's tracking were cancelled
+    assert sorted(w.stub.cancelled) == sorted(r.request_id for r in w.stub.started)
+    assert [r.kind for r in w.stub.started] == ["navigate", "look_at"]
 
 
 def test_approach_fails_when_navigation_is_missing(library):
@@ -101,12 +105,13 @@ def test_join_group(library):
     w.people(p2=person(2.0, group="g1"), p3=person(2.5, group="g1"))
     w.m.start("join_group", {"group": "g1"}, now=0.0)
     w.step()
-    (nav,) = w.stub.started
+    nav, track = w.stub.started  # the head follows the group while joining
     assert (nav.params["target_type"], nav.params["target_id"]) == ("group", "g1")
     assert nav.explanation == "joining group g1 (2 people: ['p2', 'p3'])"
+    assert (track.params["target_type"], track.params["track"]) == ("group", True)
     w.stub.finish("navigate")
     w.step()
-    assert w.stub.kinds() == ["navigate", "look_at", "say"]
+    assert w.stub.kinds() == ["navigate", "look_at", "look_at", "say"]
     assert w.state("join_group") == "succeeded"
 
 
@@ -122,6 +127,14 @@ def test_guide_checks_that_the_person_follows(library):
         "guide",
         [2.5, 2.9, 1.57],
     )
+    w.step(1.0)  # meanwhile the head keeps the person in view
+    look = w.stub.started[-1]
+    assert (look.kind, look.params["target_id"], look.params["track"]) == ("look_at", "p7", True)
+    w.stub.finish("look_at", "target_lost")  # out of view: tried again a second later
+    w.step(0.5)
+    assert w.stub.running_kinds() == ["navigate"]
+    w.step(1.1)
+    assert sorted(w.stub.running_kinds()) == ["look_at", "navigate"]
     w.people(p7=person(4.0))  # falls behind
     w.step()
     assert w.stub.started[-1].params["text"] == "Please follow me."
@@ -149,7 +162,8 @@ def test_guide_gives_up_when_the_person_does_not_follow(library):
         view.state == "failed"
         and view.message == "reached failed: person p7 did not follow for 5.0 s"
     )
-    assert len(w.stub.cancelled) == 1  # the navigation was cancelled: the robot stops
+    # the navigation and the head's tracking were cancelled: the robot stops
+    assert sorted(r.split("#")[0] for r in w.stub.cancelled) == ["guide/lead", "guide/watch"]
 
 
 def test_guide_to_an_unknown_place(library):
@@ -221,6 +235,26 @@ def test_warmup_supervises_the_interactions(library):
     w.m.post_event(Event("shutdown"))
     w.step()
     assert w.state("warmup") == "succeeded"
+
+
+def test_warmup_does_not_approach_members_of_the_group_it_joined(library):
+    """In the group, its members face the robot within reach: not a new interaction."""
+    w = World(library, auto={"say": "succeeded", "look_at": "succeeded", "gesture": "succeeded"})
+    w.m.start("warmup", now=0.0)
+    w.step()
+    w.people(p2=person(1.5, group="g1"), p4=person(1.2, group="g1"), p8=person(2.0, group="g2"))
+    w.m.post_event(Event("intent", {"intent": "call_robot", "speaker": "p2", "text": "come here"}))
+    w.step()
+    w.stub.finish("navigate")
+    w.step()
+    assert w.state("join_group") == "succeeded" and w.state("idle") == "running"
+    w.m.post_event(Event("wants_to_interact", {"person": "p4", "reason": "facing"}))
+    w.step()
+    assert w.state("approach_and_greet") == "idle" and w.state("idle") == "running"
+    w.m.post_event(Event("wants_to_interact", {"person": "p8", "reason": "facing"}))  # another
+    w.step()
+    assert w.state("approach_and_greet") == "running"
+    assert w.m.view("approach_and_greet").args["target"] == "p8"
 
 
 @pytest.mark.parametrize(

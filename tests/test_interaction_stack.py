@@ -1,0 +1,159 @@
+"""The interaction manager driving the real behaviour servers on the fake ARI (issue 6).
+
+Stack: the fake ARI in the interaction test world (src/interaction_manager/test/ros/
+interaction_stack_world.yaml: p1 stands 4 m ahead facing the robot, p2 comes for 4 s of every
+15 s), every behaviour server stack.launch includes (navigation, gaze, gestures), and the
+interaction manager with its social state and dialogue stand-in, no plan autostarted.
+
+Checked, in this order (each test starts from where the robot ended the previous one):
+- a person who leaves mid-approach ends the plan cleanly: failed, saying so; the robot stops;
+- stopping a plan cancels its running actions (the navigation goal is preempted) and the robot
+  stops;
+- approach_and_greet completes: ARI navigates to p1 keeping out of their intimate space,
+  looks at them, waves and greets them.
+Time bounds are generous: the machine may be loaded (2 cores, other tests running).
+"""
+
+from __future__ import annotations
+
+import threading
+from pathlib import Path
+
+import pytest
+from spring_common.testing import wait_for
+
+ROOT = Path(__file__).resolve().parents[1]
+WORLD = ROOT / "src/interaction_manager/test/ros/interaction_stack_world.yaml"
+STACK = ROOT / "src/spring_bringup/launch/stack.launch"
+ACTIVE = (0, 1, 6, 7)  # actionlib PENDING, ACTIVE, PREEMPTING, RECALLING
+CANCELLED = (2, 8)  # PREEMPTED, RECALLED
+
+
+class Goals:
+    """The goals sent to the look_at and gesture servers (their /goal topics)."""
+
+    def __init__(self) -> None:
+        import rospy
+
+        from spring_nvb_msgs.msg import GestureActionGoal, LookAtActionGoal
+
+        self.lock = threading.Lock()
+        self.look_at: list = []
+        self.gesture: list = []
+        self.subs = [
+            rospy.Subscriber("/behaviour/look_at/goal", LookAtActionGoal,
+                             lambda m: self._add(self.look_at, m.goal), queue_size=20),
+            rospy.Subscriber("/behaviour/gesture/goal", GestureActionGoal,
+                             lambda m: self._add(self.gesture, m.goal), queue_size=20),
+        ]  # fmt: skip
+
+    def _add(self, where: list, goal) -> None:  # noqa: ANN001
+        with self.lock:
+            where.append(goal)
+
+
+@pytest.fixture(scope="module")
+def stack(ros_node, launch):  # noqa: ANN001, ANN201 - conftest fixtures; (ManagerClient, Goals)
+    from interaction_manager.ros_testing import ManagerClient, behaviour_launches
+
+    servers = behaviour_launches(STACK)
+    assert "social_mpc_nav" in {pkg for pkg, _ in servers}, (
+        f"stack.launch includes no navigation launch (only {servers}): /behaviour/navigate "
+        "cannot run"
+    )
+    launch("spring_bringup", "fake_ari.launch", world_file=str(WORLD))
+    for pkg, launch_file in servers:
+        launch(pkg, launch_file)
+    launch("interaction_manager", "interaction_manager.launch", autostart="[]",
+           world_file=str(WORLD))  # fmt: skip
+    client = ManagerClient()
+    goals = Goals()
+    wait_for(lambda: not client.missing("approach_and_greet"), 120.0,
+             "navigate, look_at and gesture servers up")  # fmt: skip
+    wait_for(lambda: client.person("p1"), 60.0, "p1 in the social state")
+    yield client, goals
+    client.close()
+
+
+def see(manager, pid: str) -> None:  # noqa: ANN001
+    """Turn the head (a real LookAt goal) to where the world put ``pid``, until they are seen:
+    a previous test may have left the robot facing elsewhere."""
+    import actionlib
+    import rospy
+    from spring_common.world import load_world
+
+    from spring_nvb_msgs.msg import LookAtAction, LookAtGoal
+
+    x, y, _ = load_world(str(WORLD)).person(pid).pose
+    client = actionlib.SimpleActionClient("/behaviour/look_at", LookAtAction)
+    assert client.wait_for_server(rospy.Duration(30.0)), "no /behaviour/look_at"
+    goal = LookAtGoal(target_type=LookAtGoal.TARGET_POINT, timeout=10.0)
+    goal.point.header.frame_id = "map"
+    goal.point.point.x, goal.point.point.y, goal.point.point.z = x, y, 1.5
+    client.send_goal(goal)
+    wait_for(lambda: manager.person(pid), 30.0, f"{pid} seen after turning the head to them")
+    client.wait_for_result(rospy.Duration(15.0))
+
+
+def wait_stopped(manager, what: str) -> None:  # noqa: ANN001
+    """The robot stands still (odometry) and no navigation goal is active."""
+    wait_for(lambda: manager.speed() < 0.02, 15.0, f"the robot stopped after {what}")
+    wait_for(lambda: not any(s in ACTIVE for s in manager.nav_goal_states()), 15.0,
+             f"no navigation goal active after {what}")  # fmt: skip
+
+
+def test_a_person_leaving_mid_approach_ends_the_plan_cleanly(stack) -> None:  # noqa: ANN001
+    manager, _ = stack
+    # p2 is there 4 s of every 15 s: start the approach as they arrive (up to 3 visits, in case
+    # the loaded machine saw them too late to start before they left)
+    for visit in range(3):
+        wait_for(lambda: manager.person("p2") is None, 30.0, "p2 away")
+        wait_for(lambda: manager.person("p2"), 30.0, f"p2 arriving (visit {visit + 1})")
+        manager.start("approach_and_greet", target="p2", timeout_s=60.0)
+        p = manager.wait_ended("approach_and_greet", 45.0)
+        if p.message != "reached failed: person p2 is not present":
+            break
+    assert p.state == "failed", (p.state, p.message)
+    # the social state saw them leave, or the navigation server lost its target first
+    assert p.message == "reached lost: person p2 left; interaction ended" or p.message.startswith(
+        "navigate of transition 'approach' target_lost"
+    ), p.message
+    assert list(p.tasks) == []
+    wait_stopped(manager, "the person left")
+    assert manager.min_distance["p2"] > 1.5  # the robot never got near them
+
+
+def test_stopping_a_plan_cancels_its_actions_and_stops_the_robot(stack) -> None:  # noqa: ANN001
+    manager, _ = stack
+    see(manager, "p1")
+    manager.start("approach_and_greet", target="p1", timeout_s=90.0)
+    wait_for(lambda: any(t.kind == "navigate" for t in manager.plan("approach_and_greet").tasks),
+             20.0, "the navigation task running")  # fmt: skip
+    wait_for(lambda: manager.speed() > 0.05, 30.0, "the robot moving towards p1")
+    assert manager.stop("approach_and_greet") == (
+        "stopped approach_and_greet; its actions were cancelled"
+    )
+    p = manager.plan("approach_and_greet")
+    assert (p.state, p.message, list(p.tasks)) == ("stopped", "stopped on request", [])
+    wait_for(lambda: any(s in CANCELLED for s in manager.nav_goal_states()), 15.0,
+             "the navigation goal preempted")  # fmt: skip
+    wait_stopped(manager, "the plan stopped")
+
+
+def test_approach_and_greet_completes(stack) -> None:  # noqa: ANN001
+    manager, goals = stack
+    greeting = "Hello p1, I am ARI!"
+    see(manager, "p1")
+    manager.start("approach_and_greet", target="p1", greeting=f'"{greeting}"', timeout_s=90.0)
+    p = manager.wait_ended("approach_and_greet", 150.0)
+    assert (p.state, p.message) == ("succeeded", "reached done"), p.message
+    said = wait_for(lambda: manager.said(greeting), 10.0, "the greeting on robot_speech")
+    assert said[0].addressee == "p1" and said[0].wav_path.endswith(".wav")
+    with goals.lock:
+        looks = [g for g in goals.look_at if g.target_id == "p1"]
+        waves = [g for g in goals.gesture if g.name == "wave" and g.target_id == "p1"]
+    assert looks and waves, (goals.look_at, goals.gesture)
+    near = manager.person("p1").distance
+    assert near < 2.0, f"ended {near:.2f} m from p1"
+    assert manager.min_distance["p1"] > 0.7, "the robot came into p1's intimate space"
+    wait_stopped(manager, "the greeting")

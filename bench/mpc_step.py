@@ -5,8 +5,8 @@ The same closed-loop scenario for both, in one process, on one CPU core: the wai
 the robot crossing the room from its west side to the doorway, with 5, 10 and 20 people (the
 world's people, then extra walkers looping across the room), simulated by the fake ARI's people
 model (social force, F-formation for the group). Printed per solver and people count: median and
-p95 time of one control step (social cost update: people and groups packed, intimate disks in
-F_obs, the reference's numpy grid; + solve), closed-loop cost (the true stage cost
+p95 time of one control step (social cost update: people and groups packed, the reference's
+numpy grid and people disks; + solve), closed-loop cost (the true stage cost
 of the executed steps, people where they really were), path length, time to the goal, closest
 distance to a person, then per people count `speed-up: X` (median step of the reference / fast).
 
@@ -114,7 +114,7 @@ def run(solver: str, n_people: int, bounds: RobotBounds) -> dict:
     obstacles = Grid(obstacle_cost(mask.data, occ.resolution_m, margin), occ.origin_x,
                      occ.origin_y, occ.resolution_m)
     nav = Navigator(cfg, bounds)
-    stage = StageCost(cfg.mpc, cfg.social, bounds)
+    stage = StageCost(cfg.mpc, cfg.social, bounds, cfg.modes.intimate_radius_m)
     sim = PeopleSimulation(world, rng=np.random.default_rng(0))
     clock = [0.0]
 
@@ -128,7 +128,6 @@ def run(solver: str, n_people: int, bounds: RobotBounds) -> dict:
 
     nav.solver.solve = timed(nav.solver.solve)
     nav._mpc_people, nav._mpc_groups = timed(nav._mpc_people), timed(nav._mpc_groups)
-    nav._with_people = timed(nav._with_people)  # intimate disks painted into F_obs
     state = np.array(START)
     goal = Goal(Target.POSE, Mode.GO_TO, pose=GOAL)
     people, groups = observe(sim)

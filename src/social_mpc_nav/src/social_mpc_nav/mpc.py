@@ -4,12 +4,15 @@ Objective over the horizon (N steps of ``dt``), controls ``u_t = (v_t, omega_t)`
 
     J = sum_t [ w_goal |p_t - g| + w_heading h_t (1 - cos(theta_t - theta_g))
                 + lambda_obs F_obs(p_t) + lambda_soc F_soc(p_t, t) + lambda_u |u_t / u_max|^2
-                + lambda_du |(u_t - u_{t-1}) / (a_max dt)|^2 ] + w_terminal |p_N - g|
+                + lambda_du |(u_t - u_{t-1}) / (a_max dt)|^2
+                + lambda_obs sum_people max(0, R - |p_t - q_t|) ] + w_terminal |p_N - g|
 
 subject to ``u_min <= u_t <= u_max`` (and the first step within one step of acceleration of the
 last command). ``h_t = exp(-|p_t - g|^2 / 0.18)`` turns the heading term on near the goal, for
 goals with a heading. ``F_obs`` is sampled bilinearly from a fixed-size window of the obstacle
-cost around the robot.
+cost around the robot. The last term makes each person's intimate space an obstacle disk
+(``R`` = intimate radius + base radius + inflation, ``q_t`` the person's position at step t): the
+Gaussian's flat top alone would let the MPC cut through someone.
 
 * `ReferenceSolver`: SPRING's method: the social cost rebuilt each step as a numpy grid around
   the robot (people where they are now), ``F_map = lambda_obs F_obs + lambda_soc F_soc`` sampled
@@ -25,6 +28,7 @@ Both warm-start from the previous solution shifted by one step; only the first c
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -34,7 +38,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from social_mpc_nav import social
-from social_mpc_nav.config import MpcParams, RobotBounds
+from social_mpc_nav.config import ModeParams, MpcParams, RobotBounds
 from social_mpc_nav.grid import Grid, bilinear, window
 from social_mpc_nav.model import rollout
 from social_mpc_nav.social import SocialParams
@@ -67,11 +71,16 @@ class Solution:
     info: dict = field(default_factory=dict)
 
 
+INTIMATE_M = ModeParams.intimate_radius_m
+
+
 class _Objective:
     """The objective's pieces, shared by both solvers and by the closed-loop evaluation."""
 
-    def __init__(self, params: MpcParams, social_params: SocialParams, bounds: RobotBounds):
+    def __init__(self, params: MpcParams, social_params: SocialParams, bounds: RobotBounds,
+                 intimate_radius_m: float = INTIMATE_M):
         self.p, self.sp, self.b = params, social_params, bounds
+        self.reach = intimate_radius_m + bounds.radius_m + params.inflation_m
         n = params.horizon_steps
         self.n = n
         self.scale = jnp.array([bounds.v_max, bounds.omega_max])
@@ -88,6 +97,12 @@ class _Objective:
         du = jnp.diff(jnp.concatenate([u_prev[None], u]), axis=0)
         return (self.p.lambda_u * jnp.sum((u / self.scale) ** 2, axis=1)
                 + self.p.lambda_du * jnp.sum((du / self.du_scale) ** 2, axis=1))
+
+    def people_terms(self, x, y, px, py, active):
+        """``lambda_obs sum max(0, R - d)`` of points (N,) against people (N, P) or (P,)."""
+        d = jnp.sqrt((x[:, None] - px) ** 2 + (y[:, None] - py) ** 2 + 1e-9)
+        return self.p.lambda_obs * jnp.sum(jnp.where(active, jnp.maximum(self.reach - d, 0.0),
+                                                     0.0), axis=-1)
 
     def predict(self, people, groups):
         """People and groups at each step's time, prepared (independent of the controls)."""
@@ -107,7 +122,8 @@ class _Objective:
         f_soc = jnp.maximum(jnp.max(social.personal_space_prepared(jnp, x, y, pp), axis=-1),
                             jnp.max(social.group_space_prepared(jnp, x, y, gg), axis=-1))
         stage = (goal_cost + self.p.lambda_obs * f_obs + self.p.lambda_soc * f_soc
-                 + self.control_terms(u, u_prev))
+                 + self.control_terms(u, u_prev) + self.people_terms(x, y, pp["x"], pp["y"],
+                                                                      pp["w"] > 0))
         return jnp.sum(stage) + self.p.w_terminal * d[-1]
 
     def gridded(self, u, pose, u_prev, goal, fmap, fmap_origin, res, obs, obs_origin, obs_res):
@@ -139,9 +155,10 @@ def shift(u: np.ndarray) -> np.ndarray:
 
 
 class _SolverBase:
-    def __init__(self, params: MpcParams, social_params: SocialParams, bounds: RobotBounds):
+    def __init__(self, params: MpcParams, social_params: SocialParams, bounds: RobotBounds,
+                 intimate_radius_m: float = INTIMATE_M):
         self.params, self.social_params, self.bounds = params, social_params, bounds
-        self.obj = _Objective(params, social_params, bounds)
+        self.obj = _Objective(params, social_params, bounds, intimate_radius_m)
         self.window_shape = (int(round(params.window_m / 0.05)),) * 2
         self._window: Grid | None = None
         self._window_key = None
@@ -171,8 +188,9 @@ class _SolverBase:
 class FastSolver(_SolverBase):
     """Jitted projected-gradient MPC with the analytic, time-varying social cost."""
 
-    def __init__(self, params: MpcParams, social_params: SocialParams, bounds: RobotBounds):
-        super().__init__(params, social_params, bounds)
+    def __init__(self, params: MpcParams, social_params: SocialParams, bounds: RobotBounds,
+                 intimate_radius_m: float = INTIMATE_M):
+        super().__init__(params, social_params, bounds, intimate_radius_m)
         obj = self.obj
         iters, lr = params.fast_iterations, params.fast_learning_rate
         scale = obj.scale
@@ -274,8 +292,9 @@ class ReferenceSolver(_SolverBase):
     the social cost rebuilt as a numpy grid each step (people where they are now);
     ``predicted``: SLSQP on exactly the fast solver's objective (a solver-only comparison)."""
 
-    def __init__(self, params: MpcParams, social_params: SocialParams, bounds: RobotBounds):
-        super().__init__(params, social_params, bounds)
+    def __init__(self, params: MpcParams, social_params: SocialParams, bounds: RobotBounds,
+                 intimate_radius_m: float = INTIMATE_M):
+        super().__init__(params, social_params, bounds, intimate_radius_m)
         obj = self.obj
         self._vg = jax.jit(jax.value_and_grad(obj.gridded))
         self._vg_pred = jax.jit(jax.value_and_grad(
@@ -301,7 +320,10 @@ class ReferenceSolver(_SolverBase):
         f32 = np.float32
         head = (jnp.asarray(problem.pose, f32), jnp.asarray(problem.u_prev, f32),
                 jnp.asarray(problem.goal, f32))
-        tail = (jnp.asarray(obs.data, f32), jnp.asarray([obs.origin_x, obs.origin_y], f32),
+        obs_data = obs.data
+        if self.params.reference_social == "grid":  # people now, as obstacle disks in F_obs
+            obs_data = paint_disks(obs, problem.people, self.obj.reach)
+        tail = (jnp.asarray(obs_data, f32), jnp.asarray([obs.origin_x, obs.origin_y], f32),
                 f32(obs.resolution_m))
         if self.params.reference_social == "grid":
             soc = self.social_grid(problem)
@@ -328,26 +350,48 @@ class ReferenceSolver(_SolverBase):
                         {"message": res.message})
 
 
-def make_solver(params: MpcParams, social_params: SocialParams, bounds: RobotBounds):
+def paint_disks(grid: Grid, people: np.ndarray, reach: float) -> np.ndarray:
+    """``grid``'s values plus ``max(0, reach - d)`` around each active person (numpy): the
+    reference's people-as-obstacles term, on its grid."""
+    data = np.array(grid.data, dtype=np.float32, copy=True)
+    res, k = grid.resolution_m, int(math.ceil(reach / grid.resolution_m)) + 1
+    for p in people[people[:, social.PMASK] > 0]:
+        r, c = grid.world_to_cell(p[social.PX], p[social.PY])
+        r0, r1 = max(r - k, 0), min(r + k + 1, data.shape[0])
+        c0, c1 = max(c - k, 0), min(c + k + 1, data.shape[1])
+        if r0 < r1 and c0 < c1:
+            ys = grid.origin_y + (np.arange(r0, r1) + 0.5) * res
+            xs = grid.origin_x + (np.arange(c0, c1) + 0.5) * res
+            d = np.hypot(xs[None, :] - p[social.PX], ys[:, None] - p[social.PY])
+            data[r0:r1, c0:c1] += np.maximum(reach - d, 0.0)
+    return data
+
+
+def make_solver(params: MpcParams, social_params: SocialParams, bounds: RobotBounds,
+                intimate_radius_m: float = INTIMATE_M):
     """The solver named by ``params.solver`` (``fast`` or ``reference``)."""
     cls = FastSolver if params.solver == "fast" else ReferenceSolver
-    return cls(params, social_params, bounds)
+    return cls(params, social_params, bounds, intimate_radius_m)
 
 
 class StageCost:
     """The true per-step cost of an executed step (people where they really are): the
     closed-loop cost used to compare solvers, same weights as the objective."""
 
-    def __init__(self, params: MpcParams, social_params: SocialParams, bounds: RobotBounds):
-        obj = _Objective(params, social_params, bounds)
+    def __init__(self, params: MpcParams, social_params: SocialParams, bounds: RobotBounds,
+                 intimate_radius_m: float = INTIMATE_M):
+        obj = _Objective(params, social_params, bounds, intimate_radius_m)
 
         def cost(state, u, u_prev, goal, people, groups, obs, obs_origin, res):
             states = state[None]
+            x, y = states[:, 0], states[:, 1]
             goal_cost, _ = obj.goal_terms(states, goal)
-            f_obs = bilinear(jnp, obs, obs_origin, res, states[:, 0], states[:, 1])
-            f_soc = social.social_cost(jnp, states[:, 0], states[:, 1], people, groups, obj.sp)
+            f_obs = bilinear(jnp, obs, obs_origin, res, x, y)
+            f_soc = social.social_cost(jnp, x, y, people, groups, obj.sp)
+            near = obj.people_terms(x, y, people[:, social.PX], people[:, social.PY],
+                                    people[:, social.PMASK] > 0)
             return jnp.sum(goal_cost + params.lambda_obs * f_obs + params.lambda_soc * f_soc
-                           + obj.control_terms(u[None], u_prev))
+                           + obj.control_terms(u[None], u_prev) + near)
 
         self._cost = jax.jit(cost)
 

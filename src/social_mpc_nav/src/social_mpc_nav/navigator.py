@@ -110,7 +110,8 @@ class Navigator:
     def __init__(self, config: NavConfig, bounds: RobotBounds):
         self.cfg, self.bounds = config, bounds
         self.planner = GlobalPlanner(config.planner, bounds.radius_m)
-        self.solver = make_solver(config.mpc, config.social, bounds)
+        self.solver = make_solver(config.mpc, config.social, bounds,
+                                  config.modes.intimate_radius_m)
         self.goal: Goal | None = None
         self.u_prev = np.zeros(2)
         self.memory: dict[str, tuple[float, PersonState]] = {}
@@ -277,7 +278,7 @@ class Navigator:
         people = self._mpc_people(obs)
         groups = self._mpc_groups(obs)
         problem = Problem(np.asarray(obs.robot, float), self.u_prev.copy(), mpc_goal, people,
-                          groups, self._with_people(obs))
+                          groups, obs.obstacles)
         sol = self.solver.solve(problem)
         v, w = sol.controls[0]
         v = self._guide_limit(obs, v)
@@ -468,31 +469,6 @@ class Navigator:
                 if g.id == self.goal.target_id:
                     packed[i, social.GMASK] = self.cfg.modes.join_target_weight
         return packed
-
-    def _with_people(self, obs: Observation) -> Grid:
-        """``F_obs`` with everyone's intimate space as an obstacle disk (radius
-        ``intimate_radius_m``), so that the MPC goes around people instead of into the flat top of
-        their Gaussian (where the safety stop would hold it)."""
-        grid, res = obs.obstacles, obs.obstacles.resolution_m
-        reach = self.cfg.modes.intimate_radius_m + self.bounds.radius_m + self.cfg.mpc.inflation_m
-        rx, ry = obs.robot[:2]
-        near = [p for p in obs.people.values()
-                if math.hypot(p.x - rx, p.y - ry) < self.cfg.mpc.window_m / 2]
-        if not near:
-            return grid
-        data = np.array(grid.data, dtype=np.float32, copy=True)
-        k = int(math.ceil(reach / res)) + 1
-        for p in near:
-            r, c = grid.world_to_cell(p.x, p.y)
-            r0, r1 = max(r - k, 0), min(r + k + 1, data.shape[0])
-            c0, c1 = max(c - k, 0), min(c + k + 1, data.shape[1])
-            if r0 >= r1 or c0 >= c1:
-                continue
-            ys = grid.origin_y + (np.arange(r0, r1) + 0.5) * res
-            xs = grid.origin_x + (np.arange(c0, c1) + 0.5) * res
-            d = np.hypot(xs[None, :] - p.x, ys[:, None] - p.y)
-            np.maximum(data[r0:r1, c0:c1], np.maximum(reach - d, 0.0), out=data[r0:r1, c0:c1])
-        return Grid(data, grid.origin_x, grid.origin_y, res)
 
     def _release_targets(self, obs: Observation) -> set[str]:
         """Ids whose spaces weaken near the end: the JOIN target (person or group members), and

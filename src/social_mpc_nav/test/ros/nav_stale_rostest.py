@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""rostest client of nav_stale.test: the node without a map, then with its robot pose going stale.
+"""rostest client of nav_stale.test: the node without a map, then with its robot pose going stale;
+and the navigate.py command-line client against it.
 
 The client is the robot: a latched /map (an empty 8 m x 8 m room) once asked to, and TF
 ``map -> base_footprint`` at 20 Hz integrating the node's nav_vel, which it can stop.
 """
 
 import math
+import subprocess
 import threading
 import unittest
 
@@ -111,6 +113,26 @@ class NavStale(unittest.TestCase):
         self.assertEqual(res.status, NavigateResult.SUCCEEDED, res.message)
         x, y, _ = self.base.pose
         self.assertLess(math.hypot(x + 1.0, y - 1.0), 0.3)
+
+    def test_04_command_line_client(self):
+        def cli(*args):
+            run = subprocess.run(["rosrun", "social_mpc_nav", "navigate.py", *args],
+                                 capture_output=True, text=True, timeout=90)
+            return run.returncode, run.stdout + run.stderr
+
+        rc, out = cli("--pose", "0.5", "-1.0", "0.0", "--timeout", "40")
+        self.assertEqual(rc, 0, out)
+        self.assertIn("feedback: distance", out)
+        self.assertIn("result: SUCCEEDED: reached the pose", out)
+        rc, out = cli("--pose", "9", "9", "0")
+        self.assertEqual(rc, 1, out)
+        self.assertIn("result: INVALID_GOAL: goal (9.00, 9.00) is off the map", out)
+        rc, out = cli("--person", "nobody")
+        self.assertEqual(rc, 1, out)
+        self.assertIn("result: INVALID_GOAL: unknown person 'nobody'", out)
+        rc, out = cli("--pose", "1", "2")
+        self.assertEqual(rc, 2, out)
+        self.assertIn("expected 3 arguments", out)
 
 
 if __name__ == "__main__":

@@ -10,6 +10,8 @@ arguments:
   give_up_s: 30.0                    # not following for this long ends the plan (s)
   wait_at_place_s: 10.0              # arrived without them: wait this long for them (s)
   timeout_s: 120.0                   # navigation timeout (s)
+knowledge:
+  looked_back: false                 # turned round at the place to find the person
 places: [start, told, guiding, lagging, watching, arrived, done, failed]
 initial_marking: {start: 1}
 terminal: {done: succeeded, failed: failed}
@@ -73,8 +75,18 @@ transitions:
     action: {kind: say, text: "Here is the ${words(place)}.", to: "${person}"}
     outcomes: {succeeded: done, failed: done}
     explain: "arrived at the ${place} with ${person}"
+  - name: look_back                  # at the place without them in view: turn round once
+    inputs: [arrived, lagging]
+    guard: "not looked_back"
+    outputs: [lagging]
+    set: {looked_back: "${True}"}
+    action: {kind: navigate, target_type: pose, pose: [0.0, 0.0, 3.1416], frame_id: base_footprint,
+             mode: go_to, timeout: 20.0}
+    outcomes: {succeeded: arrived, failed: arrived}
+    explain: "at the ${place} without ${person} in view: turning round to find them"
   - name: arrive_alone
     inputs: [arrived, lagging]
+    guard: "looked_back"
     after_s: "${wait_at_place_s}"
     outputs: [failed]
     explain: "arrived at the ${place} but ${person} did not follow (waited ${wait_at_place_s} s)"

@@ -5,7 +5,8 @@ arguments:
   group: null                        # ROS4HRI group id (required)
   greeting: "Hello everyone! You called me?"   # what the robot says once in the group
   timeout_s: 60.0                    # navigation timeout (s)
-places: [start, joining, tracking, joined, looked, done, failed]
+  gone_s: 5.0                        # the group out of sight this long while joining: gone (s)
+places: [start, joining, unsure, tracking, joined, looked, done, failed]
 initial_marking: {start: 1}
 terminal: {done: succeeded, failed: failed}
 transitions:
@@ -40,9 +41,25 @@ transitions:
     action: {kind: say, text: "${greeting}", to: "${group}"}
     outcomes: {succeeded: done, failed: failed}
     explain: "greeting group ${group}"
-  - name: group_gone
+  # A group seen to dissolve may only be out of the camera's view for a moment (the robot turns
+  # while it moves): it is gone when it stays out of sight for gone_s.
+  - name: group_unsure
     event: group_dissolved
     guard: "event.group == group"
     inputs: [joining]
+    outputs: [unsure]
+    explain: "group ${group} out of sight: still joining it"
+  - name: group_back
+    inputs: [unsure]
+    guard: "len(members(group)) > 0"
+    outputs: [joining]
+    explain: "group ${group} in sight again"
+  - name: group_gone
+    inputs: [unsure]
+    after_s: "${gone_s}"
     outputs: [failed]
-    explain: "group ${group} dissolved"
+    explain: "group ${group} dissolved (out of sight for ${gone_s} s)"
+  - name: joined_unsure              # arrived while the group was out of sight: look for it
+    inputs: [joined, unsure]
+    outputs: [joined, joining]
+    explain: "joined the place of group ${group}"

@@ -6,11 +6,11 @@
 #   t=30  p7 walks in from the corridor and stops 1.9 m in front of the robot, looking at it
 #         -> approach_and_greet p7 (wants to interact: standing, facing the robot within 2.5 m);
 #         at t=50 p7 walks back out
-#   t=60  p2 (group g1) calls the robot, again at t=66 -> join_group g1 (ARI stands in the
-#         group's circle)
-#   t=85  p3, in the group, asks for the reception desk, again at t=91, and walks there
-#         slowly from t=90 (to ARI's right at the desk, where its head camera can see them)
-#         -> guide p3 to reception_desk
+#   t=60  p3 (group g1, the member nearest ARI's line of sight) calls the robot, again at t=66
+#         -> join_group g1 (ARI stands in the group's circle)
+#   t=85  p4, in the group, asks for the reception desk, again at t=91, and walks there
+#         slowly from t=87 (to ARI's right at the desk)
+#         -> guide p4 to reception_desk
 # People are heard only while ARI perceives them (ROS4HRI voices belong to tracks) and its head
 # glances aside now and then (the idle plan): so each request is said twice; the manager acts on
 # the first it hears and ignores the repeat while that interaction runs.
@@ -72,8 +72,8 @@ events:
   - {t: 32.0, type: look_at_robot, person: p7, duration_s: 16.0}
   - {t: 50.0, type: walk_to, person: p7, goal: [5.2, 0.0], speed_mps: 0.9}
   - {t: 57.0, type: leave, person: p7}
-  - {t: 60.0, type: say, person: p2, text: "Excuse me, robot! Could you come over here?"}
-  - {t: 66.0, type: say, person: p2, text: "Robot, please come over here!"}
-  - {t: 85.0, type: say, person: p3, text: "Could you show me the way to the reception desk?"}
-  - {t: 91.0, type: say, person: p3, text: "Where is the reception desk?"}
-  - {t: 90.0, type: walk_to, person: p3, goal: [3.5, 2.7], speed_mps: 0.5}
+  - {t: 60.0, type: say, person: p3, text: "Excuse me, robot! Could you come over here?"}
+  - {t: 66.0, type: say, person: p3, text: "Robot, please come over here!"}
+  - {t: 85.0, type: say, person: p4, text: "Could you show me the way to the reception desk?"}
+  - {t: 91.0, type: say, person: p4, text: "Where is the reception desk?"}
+  - {t: 87.0, type: walk_to, person: p4, goal: [3.5, 2.7], speed_mps: 0.5}

@@ -26,7 +26,7 @@ def test_demo_world_expects_the_three_interactions():
     assert [(s.plan, s.args) for s in steps] == [
         ("approach_and_greet", {"target": "p7"}),
         ("join_group", {"group": "g1"}),
-        ("guide", {"person": "p3", "place": "reception_desk"}),
+        ("guide", {"person": "p4", "place": "reception_desk"}),
     ]
 
 

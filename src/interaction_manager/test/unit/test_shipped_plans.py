@@ -269,3 +269,67 @@ def test_warmup_ignores_requests_it_cannot_serve(library, intent):
     w.step()
     assert w.state("guide") == "idle" and w.state("join_group") == "idle"
     assert w.state("idle") == "running"
+
+
+def test_guide_turns_round_at_the_place_to_find_the_person(library):
+    w = World(library, auto={"say": "succeeded", "look_at": "target_lost"})
+    w.people(p7=person(1.0))
+    w.m.start("guide", {"person": "p7", "place": "reception_desk", "wait_at_place_s": 3.0}, now=0.0)
+    w.step()
+    w.people()  # out of the camera's view, behind the robot
+    w.step()
+    w.stub.finish("navigate")  # at the place, nobody in view
+    w.step()
+    turn = w.stub.started[-1]
+    assert (turn.kind, turn.params["pose"], turn.params["frame_id"]) == (
+        "navigate",
+        [0.0, 0.0, 3.1416],
+        "base_footprint",
+    )
+    assert w.state("guide") == "running"
+    w.people(p7=person(1.5))  # turned round: there they are
+    w.stub.finish("navigate")
+    w.step()
+    assert w.stub.started[-1].params["text"] == "Here is the reception desk."
+    assert w.state("guide") == "succeeded"
+
+
+def test_guide_fails_when_the_person_is_not_there_after_turning_round(library):
+    w = World(library, auto={"say": "succeeded", "look_at": "target_lost"})
+    w.people(p7=person(1.0))
+    w.m.start("guide", {"person": "p7", "place": "reception_desk", "wait_at_place_s": 3.0}, now=0.0)
+    w.step()
+    w.people()
+    w.step()
+    w.stub.finish("navigate")
+    w.step()
+    w.stub.finish("navigate")  # turned round: still nobody
+    w.step(1.0, n=2)
+    assert w.state("guide") == "running"  # waits wait_at_place_s
+    w.step(1.0, n=2)
+    assert w.m.view("guide").message == (
+        "reached failed: arrived at the reception_desk but p7 did not follow (waited 3.0 s)"
+    )
+
+
+def test_join_group_waits_out_a_group_briefly_out_of_sight(library):
+    w = World(library, auto={"say": "succeeded", "look_at": "succeeded"})
+    w.people(p2=person(2.0, group="g1"), p3=person(2.5, group="g1"))
+    w.m.start("join_group", {"group": "g1", "gone_s": 3.0}, now=0.0)
+    w.step()
+    w.people()  # the robot turned: nobody in view
+    w.m.post_event(Event("group_dissolved", {"group": "g1", "members": ["p2", "p3"]}))
+    w.step(1.0, n=2)
+    assert w.state("join_group") == "running" and w.m.view("join_group").marking == {"unsure": 1}
+    w.people(p2=person(2.0, group="g1"), p3=person(2.5, group="g1"))  # in view again
+    w.step()
+    assert w.m.view("join_group").marking == {"joining": 1}
+    w.people()
+    w.m.post_event(Event("group_dissolved", {"group": "g1", "members": ["p2", "p3"]}))
+    w.step(1.0, n=4)
+    view = w.m.view("join_group")
+    assert (view.state, view.message) == (
+        "failed",
+        "reached failed: group g1 dissolved (out of sight for 3.0 s)",
+    )
+    assert "join_group/approach_group" in [r.split("#")[0] for r in w.stub.cancelled]

@@ -10,7 +10,7 @@ numpy grid and people disks; + solve), closed-loop cost (the true stage cost
 of the executed steps, people where they really were), path length, time to the goal, closest
 distance to a person, then per people count `speed-up: X` (median step of the reference / fast).
 
-Run:  source devel/setup.bash && .venv/bin/python3 bench/mpc_step.py [--people 5 10 20]
+Run:  .venv/bin/python3 bench/mpc_step.py [--people 5 10 20]   (a sourced workspace is not needed)
 No asserts: it prints numbers.
 """
 
@@ -26,11 +26,18 @@ try:
 except (AttributeError, OSError):
     pass
 
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+# Runs without a sourced workspace too: the packages' Python sources on the path.
+for _src in sorted((Path(__file__).resolve().parents[1] / "src").glob("*/src")):
+    if str(_src) not in sys.path:
+        sys.path.append(str(_src))
+
 import argparse  # noqa: E402
 import math  # noqa: E402
 import time  # noqa: E402
 from dataclasses import replace  # noqa: E402
-from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402

@@ -223,12 +223,16 @@ class TestInteractionManagerNode(unittest.TestCase):
         msg.persons.append(
             PersonState(id="px", distance=float("nan"), engagement=99, wants_to_interact=True)
         )
-        bad.publish(msg)
-        self.assertTrue(self.start("approach_and_greet", ["target=px"]).success)
-        p = self.wait_state(
-            "approach_and_greet", "failed"
-        )  # NaN distance: never "near", fails cleanly
-        self.assertIn("unavailable", p.message)
+        # the social_state node publishes on the same topic at 10 Hz: px is present only until
+        # its next message, so the start may come too late; a few tries make it deterministic
+        for _ in range(10):
+            bad.publish(msg)
+            rospy.sleep(0.02)
+            self.assertTrue(self.start("approach_and_greet", ["target=px"]).success)
+            p = self.wait_state("approach_and_greet", "failed")
+            if p.message != "reached failed: person px is not present":
+                break
+        self.assertIn("unavailable", p.message)  # NaN distance: handled, fails cleanly
         bad.unregister()
         self.assertTrue(self.list().names)  # still answering
 

@@ -2,7 +2,8 @@
 # w1 paces the line y = 0.5 between x = -2.5 and 2.5 (head-on with the robot crossing the hall),
 # f1 walks a loop around the hall (the person to follow), and a walled pen in the north-east
 # whose inside is free but cannot be reached (UNREACHABLE); s1 stands in the south-west corner
-# (the person to guide, who does not follow).
+# (the person to guide, who does not follow); l1 stands north of the robot's start and leaves
+# the scene at t = 40 s (a followed person lost).
 name: nav_people
 bounds: [-6.0, -4.0, 6.0, 4.0]
 resolution: 0.05
@@ -20,3 +21,7 @@ people:
     motion: {type: waypoints, waypoints: [[3.0, -2.5], [3.0, 2.2], [-3.5, 2.2], [-3.5, -2.5]], speed_mps: 0.5, loop: true}
   - id: s1
     pose: [-5.2, -3.3, 0.0]
+  - id: l1
+    pose: [-4.5, 2.6, -1.5708]
+events:
+  - {t: 40.0, type: leave, person: l1}

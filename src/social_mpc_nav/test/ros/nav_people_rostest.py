@@ -40,6 +40,15 @@ class NavPeople(unittest.TestCase):
         self.assertTrue(all(v == 0.0 and w == 0.0 for _, v, w in late),
                         f"nav_vel not zero {within_s} s after the goal ended")
 
+    def test_00_a_followed_person_who_leaves_is_lost(self):
+        wait_tracked(self.trace, "l1", 30.0)
+        res, t0 = self.nav.run(90.0, target_type=NavigateGoal.TARGET_PERSON,
+                               mode=NavigateGoal.MODE_FOLLOW, target_id="l1")
+        self.assertEqual(res.status, NavigateResult.TARGET_LOST, res.message)
+        self.assertIn("lost person 'l1': not seen for", res.message)
+        self.assertIsNone(self.trace.person_at("l1", rospy.get_time(), 1.0), "l1 still there")
+        self.stopped_after(rospy.get_time(), within_s=1.0)
+
     def test_01_pass_a_walking_person(self):
         # start when w1 walks west from its east end: they meet head-on on y = 0.5
         def walking_west_in_the_east():

@@ -77,6 +77,8 @@ def main() -> int:
                 latest["summary"] = msg.summary
                 print(f"{stamp()} {msg.summary}")
                 for task in msg.tasks:
+                    if task.plan in ("warmup", "idle"):  # the background tasks: in the summary
+                        continue
                     print(
                         f"{stamp()}     task {task.plan}/{task.kind} {task.target}: "
                         f"{task.explanation}"

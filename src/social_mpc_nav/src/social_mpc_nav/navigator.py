@@ -255,7 +255,12 @@ class Navigator:
             tol = 0.25
         if pos_err < tol or (self.rotating and pos_err < 2 * tol):
             self.rotating = True
-            yaw_err = wrap_angle(final[2] - obs.robot[2])
+            want = final[2]
+            if self._needs_approach(goal) and self.approach is not None:
+                # within tolerance but not on the approach pose: face the target from here
+                cx, cy = self.approach.centre
+                want = math.atan2(cy - obs.robot[1], cx - obs.robot[0])
+            yaw_err = wrap_angle(want - obs.robot[2])
             if abs(yaw_err) < cfg.modes.yaw_tolerance_rad:
                 if goal.mode == Mode.FOLLOW:
                     return self._command(0.0, 0.0, dist, phase="following (in place)")

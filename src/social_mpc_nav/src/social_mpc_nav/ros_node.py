@@ -3,8 +3,9 @@
 Inputs: TF ``map -> base_footprint`` (robot pose), latched ``/map`` (global path, static
 obstacles), ``/slam/grid_map`` (robot-centric local grid: dynamic obstacles), people and groups
 through ``spring_common.ros_people.PeopleListener``. Outputs: ``nav_vel`` (Twist, ``rate_hz``,
-zero when idle), the action server ``/behaviour/navigate`` (spring_nvb_msgs/Navigate), and the
-``/slam/*`` maps (``map_rate_hz``).
+zero when idle), the action server ``/behaviour/navigate`` (spring_nvb_msgs/Navigate), the
+``/slam/*`` maps (``map_rate_hz``), and for monitors the current goal ``~goal`` (PoseStamped) and
+global path ``~path`` (nav_msgs/Path, empty when no goal runs), both latched.
 
 Callbacks only store messages; the map timer rebuilds the obstacle cost; the action's execute
 thread runs the control loop. Errors in a goal abort it with a message; the node keeps running.
@@ -20,8 +21,8 @@ import actionlib
 import numpy as np
 import rospy
 import tf2_ros
-from geometry_msgs.msg import Pose2D, Twist
-from nav_msgs.msg import OccupancyGrid
+from geometry_msgs.msg import Pose2D, PoseStamped, Twist
+from nav_msgs.msg import OccupancyGrid, Path
 from scipy import ndimage
 from spring_common.people import Posture
 from spring_common.ros_people import PeopleListener
@@ -90,6 +91,9 @@ class SocialMpcNode:
         self.cmd_pub = rospy.Publisher("nav_vel", Twist, queue_size=1)
         self.map_pubs = {name: rospy.Publisher(f"/slam/{name}", OccupancyGrid, queue_size=1,
                                                latch=True) for name in MAP_TOPICS}
+        self.goal_pub = rospy.Publisher("~goal", PoseStamped, queue_size=1, latch=True)
+        self.path_pub = rospy.Publisher("~path", Path, queue_size=1, latch=True)
+        self._shown: tuple = (None, None)  # (final pose, path) last published
         rospy.Subscriber("/map", OccupancyGrid, self._on_map, queue_size=1)
         rospy.Subscriber("/slam/grid_map", OccupancyGrid, self._on_local, queue_size=1)
         self._warm_up()
@@ -269,6 +273,33 @@ class SocialMpcNode:
             social.pack_groups([], self.cfg.mpc.max_groups), grid))
         self.navigator.solver.reset()
 
+    def _show_plan(self, final, path) -> None:
+        """Publish the final pose and the global path when they change (an empty path: none)."""
+        if path is self._shown[1] and final == self._shown[0]:
+            return
+        if final is not None and path is None:
+            return  # the path comes with the next replanning
+        self._shown = (final, path)
+        stamp, frame = rospy.Time.now(), self.frames.map
+        msg = Path()
+        msg.header.stamp, msg.header.frame_id = stamp, frame
+        if final is None or path is None:
+            self.path_pub.publish(msg)
+            return
+        for x, y in path.points:
+            pose = PoseStamped()
+            pose.header = msg.header
+            pose.pose.position.x, pose.pose.position.y = float(x), float(y)
+            pose.pose.orientation.w = 1.0
+            msg.poses.append(pose)
+        goal = PoseStamped()
+        goal.header = msg.header
+        goal.pose.position.x, goal.pose.position.y = final[0], final[1]
+        goal.pose.orientation.z = math.sin(final[2] / 2)
+        goal.pose.orientation.w = math.cos(final[2] / 2)
+        self.goal_pub.publish(goal)
+        self.path_pub.publish(msg)
+
     # -- the action --------------------------------------------------------------------------
     def to_goal(self, msg: NavigateGoal, obs: Observation) -> Goal | Outcome:
         """The message as a core `Goal` with the pose in map, or an `Outcome` if invalid."""
@@ -338,6 +369,7 @@ class SocialMpcNode:
                 obs = self.observe()
                 cmd = self.navigator.step(obs)
                 self.publish_cmd(cmd.v, cmd.omega)
+                self._show_plan(self.navigator.final, self.navigator.path)
                 distance = cmd.distance
                 if cmd.outcome is not None:
                     return self._finish(cmd.outcome, distance, t0)
@@ -358,6 +390,7 @@ class SocialMpcNode:
                              distance, t0)
         finally:
             self.publish_cmd(0.0, 0.0)
+            self._show_plan(None, None)
             self.active = False
 
 

@@ -11,7 +11,8 @@ import unittest
 import numpy as np
 import rospy
 import rostest
-from nav_msgs.msg import OccupancyGrid
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import OccupancyGrid, Path
 from social_mpc_nav.ros_testing import Nav, Trace, wait_tracked
 from spring_common.robot_model import BaseLimits, RobotModel
 from spring_common.testing import wait_for
@@ -35,6 +36,9 @@ class NavWaitingRoom(unittest.TestCase):
         cls.maps = {}
         cls.subs = [rospy.Subscriber(f"/slam/{n}", OccupancyGrid,
                                      lambda m, n=n: cls.maps.__setitem__(n, m)) for n in SLAM]
+        cls.paths, cls.goals = [], []
+        cls.subs += [rospy.Subscriber("/social_mpc/path", Path, cls.paths.append),
+                     rospy.Subscriber("/social_mpc/goal", PoseStamped, cls.goals.append)]
         cls.static_map = wait_for(lambda: rospy.wait_for_message("/map", OccupancyGrid, 5.0),
                                   60.0, "/map")
         cls.nav = Nav(timeout_s=120.0)
@@ -121,6 +125,14 @@ class NavWaitingRoom(unittest.TestCase):
         self.assertGreater(self.trace.path_length(t0, t1), 4.0)
         self.assertGreater(len(self.nav.feedback), 10)
         self.assert_clear_of_people(t0, t1, list(self.trace.people))
+        # for monitors: the goal and a path to it while running, an empty path at the end
+        routes = [m for m in self.paths if m.header.stamp.to_sec() >= t0 and m.poses]
+        self.assertTrue(routes, "no /social_mpc/path during the goal")
+        end = routes[-1].poses[-1].pose.position
+        self.assertLess(math.hypot(end.x - goal[0], end.y - goal[1]), 0.3)
+        g = self.goals[-1].pose.position
+        self.assertLess(math.hypot(g.x - goal[0], g.y - goal[1]), 0.05)
+        wait_for(lambda: not self.paths[-1].poses, 5.0, "an empty /social_mpc/path at the end")
 
     def test_04_slam_maps_are_published(self):
         wait_for(lambda: len(self.maps) == len(SLAM), 20.0, f"the /slam maps {SLAM}")

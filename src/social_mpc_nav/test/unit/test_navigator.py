@@ -136,3 +136,24 @@ def test_guide_slows_then_waits_for_a_person_left_behind(config, bounds, hall):
     assert config.modes.guide_wait_distance_m - 0.1 < final_gap < \
         config.modes.guide_wait_distance_m + 0.3
     assert all(v == 0.0 for _, v in gaps[-50:])
+
+
+
+def test_a_join_ends_facing_the_person_from_where_the_robot_stops(config, bounds, hall):
+    # a stop within join_tolerance_m of the approach pose but beside it: the robot must turn to
+    # face the person from there, not keep the approach pose's own heading
+    person = PersonState(2.0, 0.0, math.pi, id="p")
+    nav = Navigator(config, bounds)
+
+    def obs(robot):
+        return Observation(0.0, robot, {"p": person}, {}, *hall)
+
+    assert nav.start(Goal(Target.PERSON, Mode.JOIN, target_id="p"), obs((-2.0, 1.0, 0.0))) is None
+    nav.step(obs((-2.0, 1.0, 0.0)))
+    ax, ay, ayaw = nav.approach.pose
+    side = 0.8 * config.modes.join_tolerance_m  # beside the pose, same heading
+    beside = (ax - side * math.sin(ayaw), ay + side * math.cos(ayaw), ayaw)
+    cmd = nav.step(obs(beside))
+    assert cmd.outcome is None and cmd.phase == "turning", cmd
+    facing = math.atan2(person.y - beside[1], person.x - beside[0])
+    assert cmd.omega * math.remainder(facing - ayaw, 2 * math.pi) > 0  # towards the person

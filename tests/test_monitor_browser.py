@@ -24,7 +24,6 @@ import urllib.request
 from pathlib import Path
 
 import pytest
-
 from spring_common.testing import wait_for
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -176,7 +175,8 @@ def test_page_shows_robot_and_the_people_of_the_world(stack: Stack, browser) -> 
         "return [...document.querySelectorAll('#people tbody tr')]"
         ".map(r => [r.dataset.id, r.textContent])"))
     assert "sitting" in rows["p1"] and "g1" in rows["p3"], rows
-    assert browser.find_element("id", "map-image").get_attribute("href").startswith("data:image/png")
+    map_href = browser.find_element("id", "map-image").get_attribute("href")
+    assert map_href.startswith("data:image/png")
 
 
 def test_page_updates_as_a_person_walks(browser) -> None:  # noqa: ANN001
@@ -207,7 +207,8 @@ def test_start_and_stop_a_plan_from_the_page(stack: Stack, browser) -> None:  # 
     until(browser, lambda d: css(d, "#running li[data-plan=idle] .marking li.marked"),
           "idle running, with its marking (a place holding a token)")
     until(browser, lambda d: "idle" in d.execute_script(
-        "return [...document.querySelectorAll('#explanations li .speaker')].map(s => s.textContent)"),
+        "return [...document.querySelectorAll('#explanations li .speaker')]"
+        ".map(s => s.textContent)"),
         "an interaction-state explanation of idle")
     SHOTS.mkdir(parents=True, exist_ok=True)
     browser.save_screenshot(str(SHOTS / "page.png"))
@@ -222,18 +223,24 @@ def test_start_and_stop_a_plan_from_the_page(stack: Stack, browser) -> None:  # 
 
 def test_an_utterance_with_markup_is_shown_as_text(stack: Stack, browser) -> None:  # noqa: ANN001
     import rospy
+
     from spring_nvb_msgs.msg import RobotSpeech
 
     text = f"<b>bold</b> <img src=x onerror=\"document.title='owned'\"> {time.time():.0f}"
     pub = rospy.Publisher("/interaction_manager/robot_speech", RobotSpeech, queue_size=1,
                           latch=True)
     pub.publish(RobotSpeech(text=text, addressee="p1"))
-    shown = "return [...document.querySelectorAll(arguments[0])].map(t => [t.textContent, t.innerHTML])"
-    robot = until(browser, lambda d: [h for t, h in d.execute_script(shown, "#robot-utterances .text")
+    shown = ("return [...document.querySelectorAll(arguments[0])]"
+             ".map(t => [t.textContent, t.innerHTML])")
+
+    def texts(d, where):
+        return d.execute_script(shown, where)
+
+    robot = until(browser, lambda d: [h for t, h in texts(d, "#robot-utterances .text")
                                       if t == text], "the robot's utterance shown as typed")
     assert robot[0].startswith("&lt;b&gt;bold&lt;/b&gt; &lt;img")
     # the dialogue stand-in adds it to a conversation: shown there as text too
-    until(browser, lambda d: text in [t for t, _ in d.execute_script(shown, "#conversations .text")],
+    until(browser, lambda d: text in [t for t, _ in texts(d, "#conversations .text")],
           "the utterance in the conversation view")
     assert not css(browser, "#robot-utterances b, #robot-utterances img, #conversations img")
     assert browser.title == "SPRING monitor"

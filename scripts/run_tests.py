@@ -2,7 +2,7 @@
 """Runs every test of the workspace and prints one closing line `N passed, N failed`.
 
 Three kinds, in this order:
-  1. pytest over the ROS-free cores (src/*/test/unit);
+  1. pytest over the ROS-free cores, one run per package (src/<pkg>/test/unit);
   2. rostest for every src/<pkg>/test/ros/*.test (each starts its own master on a free port);
   3. pytest over the full-stack tests in tests/ (their conftest starts a roscore and launch files).
 Results (JUnit XML) go to test_results/. Exit status 0 only when everything passed.
@@ -71,10 +71,13 @@ def run_pytest(paths: list[Path], xml: Path, tally: Tally, label: str) -> None:
     cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
            f"--junitxml={xml}", "-o", "junit_family=xunit1", *map(str, paths)]
     failed_before = tally.failed
+    xml.unlink(missing_ok=True)  # never count a previous run's results
     rc = subprocess.call(cmd, cwd=ROOT)
     if xml.exists():
         tally.add_junit(xml, label)
-    if rc not in (0, 5) and tally.failed == failed_before:
+    if rc in (2, 3, 4):  # interrupted (e.g. a collection error), internal or usage error
+        tally.fail(f"{label}: pytest exited {rc} before running every test (see its output above)")
+    elif rc not in (0, 5) and tally.failed == failed_before:
         tally.fail(f"{label}: pytest exited {rc} (see its output above)")
 
 
@@ -115,8 +118,10 @@ def main() -> int:
     started = time.monotonic()
     tally = Tally()
 
-    unit = selected(sorted(ROOT.glob("src/*/test/unit/test_*.py")), args.filters)
-    run_pytest(unit, RESULTS / "pytest-unit.xml", tally, "unit")
+    # one pytest per package: each has its own conftest.py and may reuse test file names
+    for package in sorted(p.parents[2] for p in ROOT.glob("src/*/test/unit")):
+        unit = selected(sorted((package / "test" / "unit").glob("test_*.py")), args.filters)
+        run_pytest(unit, RESULTS / f"pytest-unit-{package.name}.xml", tally, f"unit:{package.name}")
     for test_file in selected(sorted(ROOT.glob("src/*/test/ros/*.test")), args.filters):
         run_rostest(test_file, tally)
     stack = selected(sorted(ROOT.glob("tests/test_*.py")), args.filters)

@@ -87,6 +87,10 @@ class NavWaitingRoom(unittest.TestCase):
     def test_02_join_the_group_of_three(self):
         for pid in G1:
             wait_tracked(self.trace, pid, 20.0)
+        # p6 walks across the room past the robot at the start: passing walkers are the subject
+        # of nav_people.test, so the join starts once p6 has gone by (out of view or beyond x -2)
+        wait_for(lambda: (lambda p: p is None or p[0] < -2.0)(
+            self.trace.person_at("p6", rospy.get_time(), 1.0)), 40.0, "p6 to have walked past")
         res, t0 = self.nav.run(90.0, target_type=NavigateGoal.TARGET_GROUP,
                                mode=NavigateGoal.MODE_JOIN, target_id="g1", timeout=80.0)
         t1 = rospy.get_time()

@@ -119,9 +119,13 @@ def main() -> int:
     tally = Tally()
 
     # one pytest per package: each has its own conftest.py and may reuse test file names
-    for package in sorted(p.parents[2] for p in ROOT.glob("src/*/test/unit")):
+    unit_files = 0
+    for package in sorted(p.parents[1] for p in ROOT.glob("src/*/test/unit")):
         unit = selected(sorted((package / "test" / "unit").glob("test_*.py")), args.filters)
+        unit_files += len(unit)
         run_pytest(unit, RESULTS / f"pytest-unit-{package.name}.xml", tally, f"unit:{package.name}")
+    if not unit_files and not args.filters:
+        tally.fail("unit: no test file found under src/*/test/unit")
     for test_file in selected(sorted(ROOT.glob("src/*/test/ros/*.test")), args.filters):
         run_rostest(test_file, tally)
     stack = selected(sorted(ROOT.glob("tests/test_*.py")), args.filters)

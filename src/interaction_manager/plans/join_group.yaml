@@ -6,7 +6,7 @@ arguments:
   greeting: "Hello everyone! You called me?"   # what the robot says once in the group
   timeout_s: 60.0                    # navigation timeout (s)
   gone_s: 5.0                        # the group out of sight this long while joining: gone (s)
-places: [start, joining, unsure, tracking, joined, looked, done, failed]
+places: [start, joining, unsure, tracking, joined, looked, done, failed, nav_failed]
 initial_marking: {start: 1}
 terminal: {done: succeeded, failed: failed}
 transitions:
@@ -21,8 +21,22 @@ transitions:
     outputs: [joining, tracking]
     action: {kind: navigate, target_type: group, target_id: "${group}", mode: join,
              timeout: "${timeout_s}"}
-    outcomes: {succeeded: joined, failed: failed}
+    outcomes: {succeeded: joined, failed: nav_failed}
     explain: "joining group ${group} (${len(members(group))} people: ${members(group)})"
+  # A first try can fail where a fresh approach pose from where the robot now stands works (the
+  # members moved, someone stood in the way): one more, then the failure is the plan's.
+  - name: approach_again
+    inputs: [nav_failed]
+    guard: "len(members(group)) > 0"
+    action: {kind: navigate, target_type: group, target_id: "${group}", mode: join,
+             timeout: "${timeout_s}"}
+    outcomes: {succeeded: joined, failed: failed}
+    explain: "joining group ${group} again: the first approach failed"
+  - name: group_left_meanwhile       # out of sight for gone_s: no second try
+    inputs: [nav_failed]
+    after_s: "${gone_s}"
+    outputs: [failed]
+    explain: "group ${group} is no longer present (out of sight for ${gone_s} s)"
   # While joining, the head follows the group (best effort): its members stay in view.
   - name: track
     inputs: [tracking]

@@ -11,7 +11,8 @@ knowledge:
   place_wanted: ""       # the place asked for by a guide request
   group_joined: ""       # the group the robot joined last: its members face the robot, close,
                          # because they talk with it, not because they want a new interaction
-places: [boot, watching, to_greet, to_join, to_guide, idle_stopped, resume, done]
+  caller: ""             # who called the robot while their group was out of view
+places: [boot, watching, to_greet, to_join, to_guide, idle_stopped, resume, done, looking_at_caller]
 initial_marking: {boot: 1}
 terminal: {done: succeeded}
 transitions:
@@ -52,6 +53,31 @@ transitions:
     action: {kind: stop_plan, plan: idle}
     outcomes: {succeeded: idle_stopped, failed: idle_stopped}
     explain: "${event.speaker} of group ${group_of(event.speaker)} called the robot: '${event.text}'"
+  # The camera sees a group only with two of its members in view: a call from someone seen
+  # alone makes the robot look at them first, then join their group if it comes into view.
+  - name: called_from_out_of_view
+    event: intent
+    inputs: [watching]
+    outputs: [watching, looking_at_caller]
+    guard: >-
+      event.intent == 'call_robot' and group_of(event.speaker) == '' and present(event.speaker)
+      and not any_plan_running('join_group', 'guide')
+    set: {caller: "${event.speaker}"}
+    action: {kind: look_at, target_type: person, target_id: "${event.speaker}", timeout: 3.0}
+    outcomes: {succeeded: [], failed: []}
+    explain: "${event.speaker} called the robot: looking at them to see their group"
+  - name: caller_group_seen
+    inputs: [looking_at_caller, watching]
+    guard: "group_of(caller) != '' and not any_plan_running('join_group', 'guide')"
+    outputs: [to_join]
+    set: {candidate: "${group_of(caller)}"}
+    action: {kind: stop_plan, plan: idle}
+    outcomes: {succeeded: idle_stopped, failed: idle_stopped}
+    explain: "${caller} of group ${group_of(caller)} called the robot"
+  - name: caller_alone
+    inputs: [looking_at_caller]
+    after_s: 5.0
+    explain: "${caller} called the robot but no group of theirs came into view: not joining"
   - name: join                       # waits for a running approach or guide to end
     inputs: [to_join, idle_stopped]
     guard: "not any_plan_running('approach_and_greet', 'guide')"

@@ -115,6 +115,46 @@ def test_join_group(library):
     assert w.state("join_group") == "succeeded"
 
 
+def test_join_group_tries_the_approach_twice(library):
+    w = World(library, auto={"say": "succeeded", "look_at": "succeeded"})
+    w.people(p2=person(2.0, group="g1"), p3=person(2.5, group="g1"))
+    w.m.start("join_group", {"group": "g1"}, now=0.0)
+    w.step()
+    w.stub.finish("navigate", "failed")  # e.g. no progress: stuck behind someone
+    w.step()
+    assert w.state("join_group") == "running"
+    assert [s.kind for s in w.stub.started].count("navigate") == 2
+    assert w.m.view("join_group").explanation == "joining group g1 again: the first approach failed"
+    w.stub.finish("navigate", "failed")
+    w.step()
+    assert w.state("join_group") == "failed"
+
+
+def test_join_group_tries_again_when_the_group_comes_back_into_view(library):
+    w = World(library, auto={"say": "succeeded", "look_at": "succeeded"})
+    w.people(p2=person(2.0, group="g1"), p3=person(2.5, group="g1"))
+    w.m.start("join_group", {"group": "g1", "gone_s": 3.0}, now=0.0)
+    w.step()
+    w.people()  # out of the camera's view
+    w.stub.finish("navigate", "target_lost")
+    w.step(1.0, n=2)
+    assert w.state("join_group") == "running"
+    assert [s.kind for s in w.stub.started].count("navigate") == 1  # waiting for the group
+    w.people(p2=person(2.0, group="g1"), p3=person(2.5, group="g1"))
+    w.step()
+    assert [s.kind for s in w.stub.started].count("navigate") == 2
+    w.stub.finish("navigate")
+    w.step()
+    assert w.state("join_group") == "succeeded"
+    w.m.start("join_group", {"group": "g1", "gone_s": 3.0}, now=w.t)
+    w.step()
+    w.people()
+    w.stub.finish("navigate", "target_lost")
+    w.step(1.0, n=4)
+    assert w.state("join_group") == "failed"
+    assert "out of sight for 3.0 s" in w.m.view("join_group").message
+
+
 def test_guide_checks_that_the_person_follows(library):
     w = World(library, auto={"say": "succeeded"})
     w.people(p7=person(1.0))
@@ -255,6 +295,37 @@ def test_warmup_does_not_approach_members_of_the_group_it_joined(library):
     w.step()
     assert w.state("approach_and_greet") == "running"
     assert w.m.view("approach_and_greet").args["target"] == "p8"
+
+
+def test_warmup_looks_at_a_caller_seen_alone_then_joins_their_group(library):
+    """A call from someone whose group is out of view: look at them; join once it is seen."""
+    w = World(library, auto={"say": "succeeded", "gesture": "succeeded"})
+    w.m.start("warmup", now=0.0)
+    w.step()
+    w.people(p3=person(2.0))  # the group's other members are out of the camera's view
+    w.m.post_event(Event("intent", {"intent": "call_robot", "speaker": "p3", "text": "robot!"}))
+    w.step()
+    look = w.stub.started[-1]
+    assert (look.kind, look.params["target_id"]) == ("look_at", "p3")
+    assert w.state("join_group") == "idle" and w.state("idle") == "running"
+    w.stub.finish("look_at")
+    w.people(p2=person(2.2, group="g1"), p3=person(2.0, group="g1"))  # now in view
+    w.step()
+    assert w.state("join_group") == "running" and w.m.view("join_group").args["group"] == "g1"
+
+
+def test_warmup_gives_up_on_a_caller_whose_group_never_shows(library):
+    w = World(library, auto={"look_at": "succeeded"})
+    w.m.start("warmup", now=0.0)
+    w.step()
+    w.people(p3=person(2.0))
+    w.m.post_event(Event("intent", {"intent": "call_robot", "speaker": "p3", "text": "robot!"}))
+    w.step(n=60)
+    assert w.state("join_group") == "idle" and w.state("idle") == "running"
+    assert "not joining" in w.m.view("warmup").explanation
+    w.people(p2=person(2.2, group="g1"), p3=person(2.0, group="g1"))  # too late: forgotten
+    w.step(n=5)
+    assert w.state("join_group") == "idle"
 
 
 @pytest.mark.parametrize(

@@ -140,12 +140,13 @@ class Navigator:
         self.goal = None
         self._reset_goal_state()
         self.solver.reset()
+        # people seen within memory_s count, across goals too: a person just out of the camera's
+        # view (the robot turned to talk to someone else) is still a valid target
+        obs = self._remember(obs)
         bad = self._validate(goal, obs)
         if bad is not None:
             return bad
         self.goal = goal
-        self.memory, self.group_memory = {}, {}
-        obs = self._remember(obs)
         self.t_start = self.t_progress = self.target_last_seen = obs.t_s
         if goal.target == Target.POSE or goal.mode == Mode.GUIDE:
             try:
@@ -166,6 +167,10 @@ class Navigator:
 
     def cancel(self) -> None:
         self.goal = None
+
+    def see(self, obs: Observation) -> None:
+        """Keep the people and groups in ``obs`` in memory while no goal runs."""
+        self._remember(obs)
 
     def _validate(self, goal: Goal, obs: Observation) -> Outcome | None:
         if not all(math.isfinite(v) for v in (*goal.pose, goal.timeout_s)):

@@ -79,6 +79,7 @@ class SocialMpcNode:
         self.frames = load_frames()
         self.navigator = Navigator(self.cfg, self.bounds)
         self.lock = threading.Lock()
+        self.nav_lock = threading.Lock()  # the idle timer's observations vs a goal's start
         self.static_mask: Grid | None = None
         self.static_cost: Grid | None = None
         self.obstacles: Grid | None = None
@@ -261,6 +262,11 @@ class SocialMpcNode:
     def _on_idle_timer(self, _event) -> None:
         if not self.active:
             self.publish_cmd(0.0, 0.0)
+            with self.nav_lock:  # not while a goal starts
+                try:
+                    self.navigator.see(self.observe())  # a goal may name someone just unseen
+                except Exception as err:  # noqa: BLE001 - the idle timer must never die
+                    rospy.logwarn_throttle(5.0, f"social_mpc: idle observation failed: {err}")
 
     def _warm_up(self) -> None:
         """Compile the MPC before the first goal (a solve on an empty scene)."""
@@ -353,7 +359,8 @@ class SocialMpcNode:
             goal = self.to_goal(msg, obs)
             if isinstance(goal, Outcome):
                 return self._finish(goal, distance, t0)
-            rejected = self.navigator.start(goal, obs)
+            with self.nav_lock:
+                rejected = self.navigator.start(goal, obs)
             if rejected is not None:
                 return self._finish(rejected, distance, t0)
             rospy.loginfo(f"social_mpc: goal {goal.mode.name} {goal.target.name} "

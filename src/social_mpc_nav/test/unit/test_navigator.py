@@ -157,3 +157,18 @@ def test_a_join_ends_facing_the_person_from_where_the_robot_stops(config, bounds
     assert cmd.outcome is None and cmd.phase == "turning", cmd
     facing = math.atan2(person.y - beside[1], person.x - beside[0])
     assert cmd.omega * math.remainder(facing - ayaw, 2 * math.pi) > 0  # towards the person
+
+
+def test_a_person_seen_just_before_the_goal_is_a_valid_target(config, bounds, hall):
+    # seen while idle, out of the camera's view when the goal comes: within memory_s, accepted
+    person = PersonState(2.0, 0.0, math.pi, id="p")
+    nav = Navigator(config, bounds)
+    nav.see(Observation(0.0, (-2.0, 0.0, 0.0), {"p": person}, {}, *hall))
+    goal = Goal(Target.PERSON, Mode.JOIN, target_id="p")
+    unseen = Observation(config.modes.memory_s - 1.0, (-2.0, 0.0, 0.0), {}, {}, *hall)
+    assert nav.start(goal, unseen) is None
+    later = Observation(config.modes.memory_s + 2.0, (-2.0, 0.0, 0.0), {}, {}, *hall)
+    out = Navigator(config, bounds)
+    out.see(Observation(0.0, (-2.0, 0.0, 0.0), {"p": person}, {}, *hall))
+    rejected = out.start(goal, later)
+    assert rejected.status == Status.INVALID_GOAL and "unknown person 'p'" in rejected.message

@@ -8,5 +8,6 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>actionlib</exec_depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -12,8 +12,8 @@ import argparse
 import math
 import sys
 
-import actionlib
 import rospy
+from spring_common.ros_cli import run_goal
 
 from spring_nvb_msgs.msg import LookAtAction, LookAtGoal, LookAtResult
 
@@ -49,24 +49,13 @@ def make_goal(args: argparse.Namespace) -> LookAtGoal:
 def main() -> int:
     args = parse(rospy.myargv(sys.argv)[1:])
     rospy.init_node("look_at_cli", anonymous=True, disable_signals=True)
-    client = actionlib.SimpleActionClient("/behaviour/look_at", LookAtAction)
-    if not client.wait_for_server(rospy.Duration(10.0)):
-        print("no /behaviour/look_at server after 10 s: is gaze.launch running?", file=sys.stderr)
-        return 2
 
     def feedback(fb) -> None:
         print(f"feedback: pan error {math.degrees(fb.pan_error):+6.1f} deg, "
               f"tilt error {math.degrees(fb.tilt_error):+6.1f} deg", flush=True)
 
-    client.send_goal(make_goal(args), feedback_cb=feedback)
-    try:
-        client.wait_for_result()
-    except KeyboardInterrupt:
-        client.cancel_goal()
-        client.wait_for_result(rospy.Duration(5.0))
-    result = client.get_result()
+    result = run_goal("/behaviour/look_at", LookAtAction, make_goal(args), feedback, "gaze.launch")
     if result is None:
-        print("no result", file=sys.stderr)
         return 1
     print(f"result: {STATUS.get(result.status, result.status)}: {result.message}\n"
           f"  pan error {math.degrees(result.pan_error):+.1f} deg, tilt error "

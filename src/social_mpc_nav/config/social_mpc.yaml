@@ -63,7 +63,8 @@ modes:
                             # exceeds this (1), default 0.05
   stuck_timeout_s: 15.0     # no 0.1 m of progress for this long: UNREACHABLE (s), default 15
   memory_s: 5.0             # people out of view stay at their last pose this long; a target
-                            # unseen this long is TARGET_LOST (s), default 5
+                            # unseen this long is TARGET_LOST in FOLLOW; JOIN and GUIDE turn to
+                            # look for it and lose it after 3x this (s), default 5
 node:
   rate_hz: 10.0             # control loop, nav_vel and feedback rate (Hz), default 10
   map_rate_hz: 2.0          # obstacle-cost update and /slam/* map publishing (Hz), default 2

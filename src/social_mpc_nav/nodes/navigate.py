@@ -15,8 +15,8 @@ import argparse
 import math
 import sys
 
-import actionlib
 import rospy
+from spring_common.ros_cli import run_goal
 
 from spring_nvb_msgs.msg import NavigateAction, NavigateGoal, NavigateResult
 
@@ -69,26 +69,15 @@ def make_goal(args: argparse.Namespace) -> NavigateGoal:
 def main() -> int:
     args = parse(rospy.myargv(sys.argv)[1:])
     rospy.init_node("navigate_cli", anonymous=True, disable_signals=True)
-    client = actionlib.SimpleActionClient("/behaviour/navigate", NavigateAction)
-    if not client.wait_for_server(rospy.Duration(10.0)):
-        print("no /behaviour/navigate server after 10 s: is social_mpc.launch running?",
-              file=sys.stderr)
-        return 2
 
     def feedback(fb) -> None:
         p = fb.robot_pose
         print(f"feedback: distance {fb.distance:6.2f} m, robot at ({p.x:+.2f}, {p.y:+.2f}, "
               f"{p.theta:+.2f})", flush=True)
 
-    client.send_goal(make_goal(args), feedback_cb=feedback)
-    try:
-        client.wait_for_result()
-    except KeyboardInterrupt:
-        client.cancel_goal()
-        client.wait_for_result(rospy.Duration(5.0))
-    result = client.get_result()
+    result = run_goal("/behaviour/navigate", NavigateAction, make_goal(args), feedback,
+                      "social_mpc.launch")
     if result is None:
-        print("no result", file=sys.stderr)
         return 1
     print(f"result: {STATUS.get(result.status, result.status)}: {result.message}\n"
           f"  distance {result.distance:.2f} m, {result.duration:.2f} s")

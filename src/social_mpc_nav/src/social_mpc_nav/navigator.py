@@ -240,7 +240,7 @@ class Navigator:
         lost = self._check_target(seen)
         if lost is not None:
             return lost
-        if goal.mode == Mode.GUIDE and obs.t_s - self.target_last_seen > cfg.modes.memory_s:
+        if self._searches(goal) and obs.t_s - self.target_last_seen > cfg.modes.memory_s:
             return self._look_back(obs)
         final, heading = self._final_goal(obs)
         if final is None:  # JOIN with no approach pose, waiting
@@ -328,7 +328,7 @@ class Navigator:
             self.target_last_seen = obs.t_s
             self.target_state = obs.people.get(goal.target_id)
             return None
-        limit = self.cfg.modes.memory_s * (3.0 if goal.mode == Mode.GUIDE else 1.0)
+        limit = self.cfg.modes.memory_s * (3.0 if self._searches(goal) else 1.0)
         if obs.t_s - self.target_last_seen > limit:
             kind = "group" if goal.target == Target.GROUP else "person"
             name = f"{kind} '{goal.target_id}'"
@@ -336,14 +336,23 @@ class Navigator:
                              f"{obs.t_s - self.target_last_seen:.1f} s")
         return None
 
+    @staticmethod
+    def _searches(goal: Goal) -> bool:
+        """GUIDE and JOIN look for a target out of the camera's view (the guided person walks
+        behind; the robot turned its back on whom it joins to go round someone) before losing it."""
+        return goal.mode in (Mode.GUIDE, Mode.JOIN)
+
     def _look_back(self, obs: Observation) -> Command:
-        """GUIDE: the guided person walks behind, out of the camera's view; when unseen for
-        ``memory_s``, stop and turn towards where they were last seen, to find them again."""
+        """The target unseen for ``memory_s``: stop and turn towards where it was last seen (a
+        person, or the approach circle's centre for a group), to find it again."""
         p, (x, y, th) = self.target_state, obs.robot
-        err = 0.0 if p is None else wrap_angle(math.atan2(p.y - y, p.x - x) - th)
+        where = (p.x, p.y) if p is not None else (self.approach.centre if self.approach else None)
+        err = 0.0 if where is None else wrap_angle(math.atan2(where[1] - y, where[0] - x) - th)
         w = float(np.clip(self.cfg.modes.rotate_gain * err, -self.bounds.omega_max,
                           self.bounds.omega_max))
-        return self._command(0.0, w, self._distance(obs), phase="looking for the guided person")
+        whom = (f"the guided person '{self.goal.target_id}'" if self.goal.mode == Mode.GUIDE
+                else self._target_name())
+        return self._command(0.0, w, self._distance(obs), phase=f"looking for {whom}")
 
     def _remember(self, obs: Observation) -> Observation:
         """``obs`` with the people and groups seen in the last ``memory_s`` (see the module doc)."""

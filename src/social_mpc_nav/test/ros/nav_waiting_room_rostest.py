@@ -105,8 +105,10 @@ class NavWaitingRoom(unittest.TestCase):
         ring = radius + self.params["approach"]["group_margin_m"]
         tol = self.params["modes"]["join_tolerance_m"]
         self.assertAlmostEqual(math.hypot(x - centre[0], y - centre[1]), ring, delta=tol + 0.1)
+        # facing the centre: the robot aims at the centre it perceives (noisy, lagging tracks),
+        # this test measures it from the TF frames: the centre well inside the camera's view
         facing = math.atan2(centre[1] - y, centre[0] - x)
-        self.assertLess(abs(math.remainder(facing - yaw, 2 * math.pi)), 0.35)
+        self.assertLess(abs(math.remainder(facing - yaw, 2 * math.pi)), 0.5)
         # never inside anyone's intimate space, never across the o-space (the members' circle)
         self.assert_clear_of_people(t0, t1, G1, seen=G1)
         inside = [math.hypot(px - centre[0], py - centre[1])

@@ -78,7 +78,10 @@ def test_a_target_out_of_view_is_remembered_for_memory_s(config, bounds, hall):
                           seen=lambda t, pid: t < 0.5)
     assert out.status == Status.TARGET_LOST
     assert "lost person 'p': not seen for" in out.message
-    assert trace[-1][0] == pytest.approx(0.5 + config.modes.memory_s, abs=0.25)
+    # unseen for memory_s it stops and turns towards where the target was; lost after 3x that
+    looking = [cmd for t, _, _, _, cmd in trace if cmd.phase == "looking for person 'p'"]
+    assert looking and all(cmd.v == 0.0 for cmd in looking)
+    assert trace[-1][0] == pytest.approx(0.5 + 3 * config.modes.memory_s, abs=0.25)
 
 
 def test_someone_walking_up_makes_the_robot_step_back(config, bounds, hall):
@@ -97,7 +100,7 @@ def test_guide_looks_back_for_the_person_then_loses_them(config, bounds, hall):
     out, trace = simulate(config, bounds, hall, (-2.0, 0.0, 0.0), goal, [person],
                           seen=lambda t, pid: t < 0.2, steps=300)
     looking = [(t, cmd) for t, _, _, _, cmd in trace
-               if cmd.phase == "looking for the guided person"]
+               if cmd.phase == "looking for the guided person 'g'"]
     assert looking, "never looked back"
     assert looking[0][0] == pytest.approx(0.2 + config.modes.memory_s, abs=0.3)
     assert all(cmd.v == 0.0 for _, cmd in looking)

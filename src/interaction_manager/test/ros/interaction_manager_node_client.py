@@ -165,6 +165,9 @@ class TestInteractionManagerNode(unittest.TestCase):
             timeout_s,
             f"{pid} {'in' if present else 'out of'} the social state",
         )
+        # the manager has its own subscription: two messages later it has had this one too
+        seen = len(self.social.msgs)
+        wait_for(lambda: len(self.social.msgs) >= seen + 2, timeout_s, "two more social states")
 
     @classmethod
     def ensure_servers(cls) -> None:

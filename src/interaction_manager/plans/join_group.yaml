@@ -5,7 +5,8 @@ arguments:
   group: null                        # ROS4HRI group id (required)
   greeting: "Hello everyone! You called me?"   # what the robot says once in the group
   timeout_s: 60.0                    # navigation timeout (s)
-  gone_s: 5.0                        # the group out of sight this long while joining: gone (s)
+  gone_s: 15.0                       # the group out of sight this long while joining: gone (s);
+                                     # as long as navigation looks for it (3 memory_s)
 places: [start, joining, unsure, tracking, joined, looked, done, failed, nav_failed]
 initial_marking: {start: 1}
 terminal: {done: succeeded, failed: failed}

@@ -171,10 +171,14 @@ def test_page_shows_robot_and_the_people_of_the_world(stack: Stack, browser) -> 
     groups = browser.execute_script(
         "return [...document.querySelectorAll('#layer-groups .group')].map(g => g.dataset.id)")
     assert groups == ["g1"]
-    rows = dict(browser.execute_script(
-        "return [...document.querySelectorAll('#people tbody tr')]"
-        ".map(r => [r.dataset.id, r.textContent])"))
-    assert "sitting" in rows["p1"] and "g1" in rows["p3"], rows
+    def rows(d):
+        return dict(d.execute_script(
+            "return [...document.querySelectorAll('#people tbody tr')]"
+            ".map(r => [r.dataset.id, r.textContent])"))
+
+    # postures arrive on per-body latched topics, subscribed when a body is first seen
+    assert until(browser, lambda d: "sitting" in rows(d).get("p1", "")
+                 and "g1" in rows(d).get("p3", ""), "p1 sitting, p3 in g1"), rows(browser)
     map_href = browser.find_element("id", "map-image").get_attribute("href")
     assert map_href.startswith("data:image/png")
 

@@ -25,6 +25,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "test_results"
 ROSTEST_TIMEOUT_S = 420
+REASON_LINES = 12  # lines of each failure's message repeated in the closing summary
 
 
 @dataclass
@@ -33,6 +34,7 @@ class Tally:
     failed: int = 0
     skipped: int = 0
     failures: list[str] = field(default_factory=list)
+    reasons: dict[str, str] = field(default_factory=dict)  # failure name -> why, for the summary
 
     def add_junit(self, path: Path, label: str) -> int:
         """Adds the test cases of a JUnit XML file; returns how many it held."""
@@ -44,17 +46,29 @@ class Tally:
         cases = list(root.iter("testcase"))
         for case in cases:
             name = f"{label}::{case.get('classname', '')}.{case.get('name', '')}"
-            if case.find("failure") is not None or case.find("error") is not None:
-                self.fail(name)
+            problem = case.find("failure")
+            problem = problem if problem is not None else case.find("error")
+            if problem is not None:
+                self.fail(name, problem.text or problem.get("message") or "")
             elif case.find("skipped") is not None:
                 self.skipped += 1
             else:
                 self.passed += 1
         return len(cases)
 
-    def fail(self, name: str) -> None:
+    def fail(self, name: str, reason: str = "") -> None:
         self.failed += 1
         self.failures.append(name)
+        if reason.strip():
+            self.reasons[name] = reason.strip()
+
+
+def excerpt(text: str, lines: int = REASON_LINES) -> str:
+    """A failure text's first line (rosunit puts the message there) and its last lines (pytest
+    ends its traceback with the message), indented, for the closing summary."""
+    all_lines = text.splitlines()
+    kept = all_lines if len(all_lines) <= lines else [all_lines[0], "..."] + all_lines[1 - lines:]
+    return "\n".join("    " + line[:200] for line in kept)
 
 
 def selected(paths: list[Path], filters: list[str]) -> list[Path]:
@@ -135,6 +149,8 @@ def main() -> int:
     print(f"\n=== {took:.0f} s in all; results in {RESULTS.relative_to(ROOT)}/")
     for name in tally.failures:
         print(f"FAILED {name}")
+        if name in tally.reasons:
+            print(excerpt(tally.reasons[name]))
     if tally.passed + tally.failed == 0:
         print("no test matched", args.filters)
         return 1

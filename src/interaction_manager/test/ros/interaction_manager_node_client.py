@@ -337,6 +337,8 @@ class TestInteractionManagerNode(unittest.TestCase):
 
     def test_14_warmup_greets_who_wants_to_interact_and_guides_on_request(self):
         self.ensure_servers()
+        self.scene.remove("p7")  # only p5 in the room: warmup's choice is not a race
+        self.person_seen("p7", present=False)
         self.assertTrue(self.start("warmup", []).success)
         self.wait_state("idle", "running")
         self.scene.place("p5", 1.5, 0.3)
@@ -353,7 +355,12 @@ class TestInteractionManagerNode(unittest.TestCase):
         voice = rospy.Publisher("/humans/persons/p5/voice_id", String, queue_size=1, latch=True)
         voice.publish(String("v5"))
         speech = rospy.Publisher("/humans/voices/v5/speech", LiveSpeech, queue_size=1)
-        wait_for(lambda: speech.get_num_connections() > 0, 10.0, "the stand-in hears voice v5")
+        # social_state subscribes to the voice too: wait for the stand-in's own connection
+        wait_for(
+            lambda: speech.impl.has_connection("/dialogue_standin"),
+            10.0,
+            "the stand-in hears voice v5",
+        )
         speech.publish(LiveSpeech(final="Where is the reception desk?", confidence=0.9))
         wait_for(
             lambda: (

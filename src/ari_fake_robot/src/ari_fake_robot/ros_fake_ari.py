@@ -23,6 +23,7 @@ from nav_msgs.msg import MapMetaData, OccupancyGrid, Odometry
 from sensor_msgs.msg import JointState
 from spring_common.robot_model import Frames, RobotModel
 from spring_common.ros_robot import load_base_limits, load_frames, load_robot_model
+from spring_common.ros_tf import TF_ERRORS, apply_transform
 from spring_common.world import World, load_world
 from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory
@@ -208,17 +209,10 @@ class FakeAri:
             self._tf_listener = tf2_ros.TransformListener(self._tf_buffer)
         try:
             tf = self._tf_buffer.lookup_transform(self.frames.map, frame, rospy.Time(0))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
-                tf2_ros.ExtrapolationException) as err:
+            return apply_transform(tf, p[:3])
+        except (ValueError, *TF_ERRORS) as err:
             rospy.logwarn_throttle(2.0, f"fake ARI: /robot_face/look_at frame '{frame}': {err}")
             return None
-        t, q = tf.transform.translation, tf.transform.rotation
-        x, y, z, w = q.x, q.y, q.z, q.w
-        rot = np.array([
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-        return rot @ p[:3] + np.array([t.x, t.y, t.z])
 
     # -- timers --------------------------------------------------------------------------------
     def _tick(self, event: rospy.timer.TimerEvent) -> None:

@@ -1,40 +1,21 @@
-"""ROS plumbing shared by the two gaze nodes: joint states of the head, TF points, commands."""
+"""ROS plumbing shared by the two gaze nodes: joint states of the head, head commands."""
 
 from __future__ import annotations
 
 import math
 import threading
 
-import numpy as np
 import rospy
-import tf2_ros
-from geometry_msgs.msg import TransformStamped
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from gaze_control.control import HeadCommand
 from gaze_control.geometry import HeadAngles, HeadKinematics
 
-TF_ERRORS = (tf2_ros.LookupException, tf2_ros.ConnectivityException,
-             tf2_ros.ExtrapolationException, tf2_ros.InvalidArgumentException)
-
 HEAD_COMMAND_TOPIC = "/head_controller/command"
 EYES_TOPIC = "/robot_face/look_at"
 # latched std_msgs/Bool: True while a LookAt goal owns the head (the gaze manager yields)
 LOOK_AT_ACTIVE_TOPIC = "/gaze_control/look_at_active"
-
-
-def apply_transform(tf: TransformStamped, point: np.ndarray) -> np.ndarray:
-    """A point of the transform's child frame expressed in its parent frame."""
-    q = tf.transform.rotation
-    t = tf.transform.translation
-    x, y, z, w = q.x, q.y, q.z, q.w
-    rot = np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
-    return rot @ np.asarray(point, dtype=float) + np.array([t.x, t.y, t.z])
 
 
 class HeadState:

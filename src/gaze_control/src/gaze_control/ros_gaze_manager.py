@@ -19,6 +19,7 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import PointStamped
 from spring_common.robot_model import Frames
+from spring_common.ros_tf import TF_ERRORS, apply_transform
 from std_msgs.msg import Bool, String
 
 from gaze_control.config import GazeManagerNodeConfig
@@ -28,10 +29,8 @@ from gaze_control.manager import GazeManager, ManagerState
 from gaze_control.ros_common import (
     EYES_TOPIC,
     LOOK_AT_ACTIVE_TOPIC,
-    TF_ERRORS,
     HeadCommander,
     HeadState,
-    apply_transform,
 )
 
 

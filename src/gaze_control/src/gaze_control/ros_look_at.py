@@ -18,7 +18,9 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import PointStamped
 from spring_common.robot_model import Frames
+from spring_common.ros_action import end_goal
 from spring_common.ros_people import PeopleListener
+from spring_common.ros_tf import TF_ERRORS, apply_transform
 from std_msgs.msg import Bool
 
 from gaze_control.config import LookAtServerConfig
@@ -27,10 +29,8 @@ from gaze_control.geometry import HeadKinematics
 from gaze_control.ros_common import (
     EYES_TOPIC,
     LOOK_AT_ACTIVE_TOPIC,
-    TF_ERRORS,
     HeadCommander,
     HeadState,
-    apply_transform,
 )
 from gaze_control.targets import group_target, person_face
 from gaze_control.task import GoalSpec, LookAtTask, Outcome, Status, TargetType, validate_goal
@@ -148,15 +148,7 @@ class LookAtServer:
         result = LookAtResult(status=int(outcome.status), message=outcome.message,
                               pan_error=outcome.pan_error, tilt_error=outcome.tilt_error,
                               duration=outcome.duration_s)
-        log = rospy.loginfo if outcome.status in (Status.SUCCEEDED, Status.PREEMPTED) \
-            else rospy.logwarn
-        log("look_at: %s: %s", outcome.status.name, outcome.message)
-        if outcome.status == Status.SUCCEEDED:
-            self.server.set_succeeded(result, outcome.message)
-        elif outcome.status == Status.PREEMPTED:
-            self.server.set_preempted(result, outcome.message)
-        else:
-            self.server.set_aborted(result, outcome.message)
+        end_goal(self.server, "look_at", outcome.status.name, result, outcome.message)
 
     def _run(self, msg: LookAtGoal, start: float) -> Outcome:
         goal = goal_spec(msg, self.frames.base)

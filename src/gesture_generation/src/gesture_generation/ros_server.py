@@ -23,6 +23,7 @@ import tf2_ros
 from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import JointState
 from spring_common.robot_model import Frames, RobotModel
+from spring_common.ros_tf import TF_ERRORS, apply_transform
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from gesture_generation.config import GestureConfig
@@ -127,15 +128,6 @@ class JointStates:
                 raise GoalFailure(OTHER_ERROR, f"/joint_states: {what}; is the robot running?")
             return {j: self._positions[j] for j in joints}
 
-
-def _quaternion_matrix(x: float, y: float, z: float, w: float) -> np.ndarray:
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
 
 
 class GestureServer:
@@ -426,19 +418,13 @@ class GestureServer:
                 rospy.Time(0),
                 rospy.Duration(self.cfg.tf_timeout_s),
             )
-        except (
-            tf2_ros.LookupException,
-            tf2_ros.ConnectivityException,
-            tf2_ros.ExtrapolationException,
-            tf2_ros.InvalidArgumentException,
-        ) as err:
+        except TF_ERRORS as err:
             raise GoalFailure(
                 OTHER_ERROR,
                 f"unknown target {what}: no transform from "
                 f"'{frame}' to '{self.frames.base}' ({err})",
             ) from None
-        q, t = tf.transform.rotation, tf.transform.translation
-        return _quaternion_matrix(q.x, q.y, q.z, q.w) @ xyz + np.array([t.x, t.y, t.z])
+        return apply_transform(tf, xyz)
 
     def _aimed(self, motion: Motion, name: str, target: np.ndarray) -> Motion:
         """The pointing motion with its held pose aimed at ``target`` (arm, head)."""

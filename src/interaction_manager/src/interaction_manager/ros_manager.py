@@ -21,6 +21,7 @@ from typing import Any
 import rospy
 import tf2_ros
 import yaml
+from spring_common.ros_tf import lookup_pose2d
 
 from interaction_manager.dialogue import Conversation, DialogueTracker, Utterance
 from interaction_manager.executor import Event
@@ -277,19 +278,8 @@ class ManagerNode:
             rospy.logerr_throttle(5.0, f"interaction_manager: step failed: {err!r}")
 
     def _robot(self) -> dict[str, float]:
-        try:
-            tf = self._tf.lookup_transform(
-                self.config.map_frame, self.config.base_frame, rospy.Time(0)
-            )
-        except (
-            tf2_ros.LookupException,
-            tf2_ros.ConnectivityException,
-            tf2_ros.ExtrapolationException,
-        ):
-            return {}
-        q, t = tf.transform.rotation, tf.transform.translation
-        theta = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
-        return {"x": t.x, "y": t.y, "theta": theta}
+        pose = lookup_pose2d(self._tf, self.config.map_frame, self.config.base_frame)
+        return {} if pose is None else dict(zip(("x", "y", "theta"), pose, strict=True))
 
     def _publish(self, now: float) -> None:
         views = self.manager.views()

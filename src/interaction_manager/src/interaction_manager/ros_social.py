@@ -18,6 +18,7 @@ from typing import Any
 import rospy
 import tf2_ros
 from spring_common.ros_people import PeopleListener
+from spring_common.ros_tf import lookup_pose2d
 
 from hri_msgs.msg import EngagementLevel
 from interaction_manager.social import (
@@ -71,15 +72,8 @@ class SocialStateNode:
         self._timer = rospy.Timer(rospy.Duration(1.0 / config.rate_hz), self._on_timer)
 
     def _robot(self) -> tuple[float, float, float]:
-        try:
-            tf = self._tf.lookup_transform(
-                self.config.map_frame, self.config.base_frame, rospy.Time(0)
-            )
-        except (
-            tf2_ros.LookupException,
-            tf2_ros.ConnectivityException,
-            tf2_ros.ExtrapolationException,
-        ):
+        pose = lookup_pose2d(self._tf, self.config.map_frame, self.config.base_frame)
+        if pose is None:
             rospy.logwarn_throttle(
                 10.0,
                 "social_state: no robot pose %s -> %s yet",
@@ -87,8 +81,7 @@ class SocialStateNode:
                 self.config.base_frame,
             )
             return (math.nan, math.nan, math.nan)
-        q, t = tf.transform.rotation, tf.transform.translation
-        return (t.x, t.y, math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z)))
+        return pose
 
     def _on_timer(self, _event: Any) -> None:
         try:

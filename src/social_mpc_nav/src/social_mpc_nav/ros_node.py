@@ -25,8 +25,10 @@ from geometry_msgs.msg import Pose2D, PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Path
 from scipy import ndimage
 from spring_common.people import Posture
+from spring_common.ros_action import end_goal
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_base_limits, load_frames, load_robot_model
+from spring_common.ros_tf import TF_ERRORS, lookup_pose2d, yaw_of
 
 from social_mpc_nav import social
 from social_mpc_nav.config import NavConfig, RobotBounds
@@ -39,10 +41,6 @@ MAP_TOPICS = ("local_static_raw_map", "obstacle_map", "local_map", "local_static
               "local_social_cost_map", "global_map")
 
 
-def _yaw(q) -> float:
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-
-
 def grid_from_msg(msg: OccupancyGrid) -> tuple[Grid, float]:
     """The message's cells as a Grid in its own frame (origin yaw returned apart), int values."""
     info = msg.info
@@ -51,7 +49,7 @@ def grid_from_msg(msg: OccupancyGrid) -> tuple[Grid, float]:
                          f"{len(msg.data)} values, resolution {info.resolution}")
     data = np.asarray(msg.data, dtype=np.int16).reshape(info.height, info.width)
     o = info.origin
-    return Grid(data, o.position.x, o.position.y, info.resolution), _yaw(o.orientation)
+    return Grid(data, o.position.x, o.position.y, info.resolution), yaw_of(o.orientation)
 
 
 def grid_to_msg(grid: Grid, values: np.ndarray, frame: str, stamp) -> OccupancyGrid:
@@ -135,15 +133,9 @@ class SocialMpcNode:
 
     def robot_pose(self) -> tuple[float, float, float] | None:
         """map -> base_footprint, None if missing or older than ``tf_timeout_s``."""
-        try:
-            t = self.tf_buffer.lookup_transform(self.frames.map, self.frames.base, rospy.Time(0))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
-                tf2_ros.ExtrapolationException):
-            return None
-        if (rospy.Time.now() - t.header.stamp).to_sec() > self.cfg.node.tf_timeout_s:
-            return None
-        tr = t.transform
-        return (tr.translation.x, tr.translation.y, _yaw(tr.rotation))
+        return lookup_pose2d(
+            self.tf_buffer, self.frames.map, self.frames.base, self.cfg.node.tf_timeout_s
+        )
 
     def observe(self) -> Observation:
         persons = self.people.persons()
@@ -169,12 +161,11 @@ class SocialMpcNode:
             local, yaw0 = grid_from_msg(msg)
             frame = msg.header.frame_id or self.frames.base
             t = self.tf_buffer.lookup_transform(self.frames.map, frame, rospy.Time(0))
-        except (ValueError, tf2_ros.LookupException, tf2_ros.ConnectivityException,
-                tf2_ros.ExtrapolationException) as err:
+        except (ValueError, *TF_ERRORS) as err:
             rospy.logwarn_throttle(5.0, f"social_mpc: ignoring /slam/grid_map: {err}")
             return np.zeros(like.shape, bool)
         tr = t.transform
-        fx, fy, fyaw = tr.translation.x, tr.translation.y, _yaw(tr.rotation)
+        fx, fy, fyaw = tr.translation.x, tr.translation.y, yaw_of(tr.rotation)
         c, s = math.cos(fyaw), math.sin(fyaw)
         # pose in map of the local grid's origin frame (origin rotation yaw0 folded in)
         local = Grid(local.data, 0.0, 0.0, local.resolution_m)
@@ -341,14 +332,7 @@ class SocialMpcNode:
 
     def _finish(self, outcome: Outcome, distance: float, t0: float) -> None:
         result = self._result(outcome, distance, t0)
-        log = rospy.loginfo if outcome.status == Status.SUCCEEDED else rospy.logwarn
-        log(f"social_mpc: goal {outcome.status.name}: {outcome.message}")
-        if outcome.status == Status.SUCCEEDED:
-            self.server.set_succeeded(result, outcome.message)
-        elif outcome.status == Status.PREEMPTED:
-            self.server.set_preempted(result, outcome.message)
-        else:
-            self.server.set_aborted(result, outcome.message)
+        end_goal(self.server, "social_mpc", outcome.status.name, result, outcome.message)
 
     def _execute(self, msg: NavigateGoal) -> None:
         t0 = rospy.get_time()

@@ -15,18 +15,12 @@ import actionlib
 import rospy
 import tf2_ros
 from geometry_msgs.msg import Twist
+from spring_common.ros_tf import TF_ERRORS, yaw_of
 from spring_common.testing import wait_for
 from std_msgs.msg import String
 
 from hri_msgs.msg import IdsList
 from spring_nvb_msgs.msg import NavigateAction, NavigateGoal
-
-TF_ERRORS = (tf2_ros.LookupException, tf2_ros.ConnectivityException,
-             tf2_ros.ExtrapolationException)
-
-
-def yaw_of(q) -> float:
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 class Trace:

@@ -51,14 +51,9 @@ from std_msgs.msg import Bool, Float32, String
 
 from hri_msgs.msg import BodyPosture, EngagementLevel, Group, IdsList, LiveSpeech
 from spring_common.people import ConstantVelocityEstimator, Engagement, Posture, TrackedPerson
+from spring_common.ros_tf import TF_ERRORS, yaw_of
 
 _ID_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
-_TF_ERRORS = (tf2_ros.LookupException, tf2_ros.ConnectivityException,
-              tf2_ros.ExtrapolationException, tf2_ros.InvalidArgumentException)
-
-
-def _yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
 def _safe_call(cb: Callable, *args) -> None:
@@ -160,12 +155,12 @@ class _PersonHandle:
         """Looks up person_<id>; on failure marks the person stale (keeps the old pose)."""
         try:
             tf = tf_buffer.lookup_transform(frame, f"person_{self.pid}", rospy.Time(0))
-        except _TF_ERRORS:
+        except TF_ERRORS:
             self.tf_ok = False
             return
         t, q = tf.transform.translation, tf.transform.rotation
         stamp = tf.header.stamp.to_sec()
-        yaw = _yaw_from_quaternion(q.x, q.y, q.z, q.w)
+        yaw = yaw_of(q)
         if not all(math.isfinite(v) for v in (t.x, t.y, yaw, stamp)):
             rospy.logwarn_throttle(5.0, f"PeopleListener: person_{self.pid} has a non-finite "
                                         "transform; the person is treated as stale")

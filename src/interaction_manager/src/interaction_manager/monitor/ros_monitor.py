@@ -37,6 +37,7 @@ from nav_msgs.msg import Path as PathMsg
 from spring_common.robot_model import RobotModel
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_frames
+from spring_common.ros_tf import TF_ERRORS, yaw_of
 
 from interaction_manager.monitor.config import MonitorConfig
 from interaction_manager.monitor.overrides import OverrideError, Overrides
@@ -58,17 +59,6 @@ from spring_nvb_msgs.msg import (
     SocialState,
 )
 from spring_nvb_msgs.srv import ListPlans, StartPlan, StopPlan
-
-_TF_ERRORS = (
-    tf2_ros.LookupException,
-    tf2_ros.ConnectivityException,
-    tf2_ros.ExtrapolationException,
-    tf2_ros.InvalidArgumentException,
-)
-
-
-def _yaw(q) -> float:  # noqa: ANN001 - geometry_msgs/Quaternion
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 def package_path() -> Path:
@@ -187,7 +177,7 @@ class MonitorNode:
                 info.width,
                 info.height,
                 info.resolution,
-                (info.origin.position.x, info.origin.position.y, _yaw(info.origin.orientation)),
+                (info.origin.position.x, info.origin.position.y, yaw_of(info.origin.orientation)),
                 msg.data,
             )
         except ValueError as err:
@@ -198,7 +188,7 @@ class MonitorNode:
     def _on_goal(self, msg: PoseStamped) -> None:
         p = msg.pose.position
         with self._lock:
-            self._goal = (p.x, p.y, _yaw(msg.pose.orientation))
+            self._goal = (p.x, p.y, yaw_of(msg.pose.orientation))
 
     def _on_path(self, msg: PathMsg) -> None:
         with self._lock:
@@ -345,7 +335,7 @@ class MonitorNode:
         """The transform map -> child if fresh, else (None, why)."""
         try:
             tf = self.tf_buffer.lookup_transform(self.frames.map, child, rospy.Time(0))
-        except _TF_ERRORS as err:
+        except TF_ERRORS as err:
             return None, f"no transform {self.frames.map} -> {child} ({type(err).__name__})"
         age = (rospy.Time.now() - tf.header.stamp).to_sec()
         if tf.header.stamp.to_sec() > 0 and age > self.config.stale_after_s:
@@ -368,7 +358,7 @@ class MonitorNode:
         if tf is None:
             errors.append(why)
         else:
-            robot = (tf.translation.x, tf.translation.y, _yaw(tf.rotation))
+            robot = (tf.translation.x, tf.translation.y, yaw_of(tf.rotation))
         tf, why = self._lookup(self.frames.gaze_target)
         if tf is not None:
             gaze = (tf.translation.x, tf.translation.y, tf.translation.z)

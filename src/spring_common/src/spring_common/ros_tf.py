@@ -1,0 +1,52 @@
+"""TF helpers every node needs: the lookup failures, yaw, points through transforms, 2D poses.
+
+One place for what the nodes did each on their own (the exceptions a lookup raises, the
+quaternion arithmetic), so that a fix reaches them all.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import rospy
+import tf2_ros
+from scipy.spatial.transform import Rotation
+
+# what lookup_transform raises for a frame that is missing, unconnected, too old or malformed
+TF_ERRORS = (
+    tf2_ros.LookupException,
+    tf2_ros.ConnectivityException,
+    tf2_ros.ExtrapolationException,
+    tf2_ros.InvalidArgumentException,
+)
+
+
+def yaw_of(q) -> float:  # noqa: ANN001 - geometry_msgs/Quaternion or anything with x, y, z, w
+    """Rotation about z (rad, REP-103) of a quaternion; for planar poses."""
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def apply_transform(tf, point) -> np.ndarray:  # noqa: ANN001 - geometry_msgs/TransformStamped
+    """A point of the transform's child frame (3-vector) expressed in its parent frame.
+
+    Raises ValueError for a zero quaternion (a malformed transform).
+    """
+    q, t = tf.transform.rotation, tf.transform.translation
+    rotation = Rotation.from_quat([q.x, q.y, q.z, q.w])
+    return rotation.apply(np.asarray(point, dtype=float)) + np.array([t.x, t.y, t.z])
+
+
+def lookup_pose2d(
+    buffer: tf2_ros.Buffer, parent: str, child: str, max_age_s: float | None = None
+) -> tuple[float, float, float] | None:
+    """(x, y, yaw) of ``child`` in ``parent`` from the latest transform; None if there is none,
+    or if it is older than ``max_age_s`` (ROS time; a stale TF means the robot is not there)."""
+    try:
+        tf = buffer.lookup_transform(parent, child, rospy.Time(0))
+    except TF_ERRORS:
+        return None
+    if max_age_s is not None and (rospy.Time.now() - tf.header.stamp).to_sec() > max_age_s:
+        return None
+    t = tf.transform.translation
+    return (t.x, t.y, yaw_of(tf.transform.rotation))

@@ -17,4 +17,3 @@ behaviours:
   wav_dir: /tmp/interaction_manager_speech   # where say writes its WAV files (default as here)
   voice: en                         # espeak-ng voice (default en)
   words_per_minute: 160             # espeak-ng speed, 80..450 (default 160)
-  server_check_s: 0.05              # how long a capability check waits for a missing server (s, default 0.05)

@@ -52,15 +52,12 @@ class BehaviourConfig:
     wav_dir: str = "/tmp/interaction_manager_speech"
     voice: str = "en"
     words_per_minute: int = 160
-    server_check_s: float = 0.05
 
     def __post_init__(self) -> None:
         if not 80 <= self.words_per_minute <= 450:
             raise ValueError(
                 f"behaviours.words_per_minute: {self.words_per_minute!r} not in 80..450"
             )
-        if not self.server_check_s > 0:
-            raise ValueError(f"behaviours.server_check_s: {self.server_check_s!r} must be > 0")
 
 
 _KINDS = {
@@ -117,13 +114,15 @@ class BehaviourController:
         if kind is None:
             return f"unknown capability {capability!r}"
         if not self._available.get(kind):  # cached by poll(); re-checked in case it just started
-            self._available[kind] = self._connected(kind, self.config.server_check_s)
+            self._available[kind] = self._connected(kind)
         if not self._available[kind]:
             return f"capability {kind} is missing: no action server on {capability}"
         return ""
 
-    def _connected(self, kind: str, timeout_s: float) -> bool:
-        return bool(self._clients[kind].wait_for_server(rospy.Duration(timeout_s)))
+    def _connected(self, kind: str) -> bool:
+        """Whether the server is there now: one look, no waiting (callers hold the manager's
+        lock; waiting for an absent server here stalled the social state and the services)."""
+        return bool(self._clients[kind].wait_for_server(rospy.Duration.from_sec(1e-6)))
 
     def start(self, request: ActionRequest, done: Callable[[ActionOutcome], None]) -> None:
         if request.kind == "say":
@@ -168,7 +167,7 @@ class BehaviourController:
             return
         self._polled_at = now
         with self._lock:
-            self._available = {k: self._connected(k, 0.001) for k in self._clients}
+            self._available = {k: self._connected(k) for k in self._clients}
             lost = [(rid, e) for rid, e in self._goals.items() if not self._available[e[0]]]
             for rid, _ in lost:
                 del self._goals[rid]

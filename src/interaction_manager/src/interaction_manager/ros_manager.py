@@ -235,10 +235,12 @@ class ManagerNode:
 
     # -- inputs -----------------------------------------------------------------------------
     def _on_social(self, msg: SocialState) -> None:
+        # stamped before the lock: a message waiting for it is not a stale social state
+        self._social_stamp = rospy.get_time()
         facts = social_facts(msg)
         with self._lock:
             events = diff_events(self._social, facts)
-            self._social, self._social_stamp = facts, rospy.get_time()
+            self._social = facts
             self.manager.update_facts(facts)
             self._post(events)
 
@@ -275,7 +277,8 @@ class ManagerNode:
                     self.outputs_pub.publish(msg)
                 self._publish(now)
         except Exception as err:  # noqa: BLE001 - the node keeps running; the cause is logged
-            rospy.logerr_throttle(5.0, f"interaction_manager: step failed: {err!r}")
+            if not rospy.is_shutdown():  # publishers close while a last step runs
+                rospy.logerr_throttle(5.0, f"interaction_manager: step failed: {err!r}")
 
     def _robot(self) -> dict[str, float]:
         pose = lookup_pose2d(self._tf, self.config.map_frame, self.config.base_frame)

@@ -88,7 +88,8 @@ class SocialStateNode:
             with self._lock:
                 self.step()
         except Exception as err:  # noqa: BLE001 - keep running, say why
-            rospy.logerr_throttle(5.0, f"social_state: step failed: {err!r}")
+            if not rospy.is_shutdown():  # publishers close while a last step runs
+                rospy.logerr_throttle(5.0, f"social_state: step failed: {err!r}")
 
     def step(self) -> None:
         now = rospy.get_time()

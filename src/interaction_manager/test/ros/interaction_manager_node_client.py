@@ -183,6 +183,11 @@ class TestInteractionManagerNode(unittest.TestCase):
                     "/behaviour/gesture", GestureAction, GestureResult, gesture_ok
                 ),
             }
+        wait_for(
+            lambda: not any(cls.list().missing_capabilities),
+            20.0,
+            "the manager sees the three behaviour servers",
+        )
 
     # -- before any behaviour server runs ---------------------------------------------------
     def test_00_missing_server_fails_with_a_clear_explanation(self):

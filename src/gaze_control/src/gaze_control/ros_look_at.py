@@ -2,8 +2,10 @@
 
 Each goal is validated, its target resolved (TF for points, PeopleListener for persons and
 groups), then :class:`gaze_control.task.LookAtTask` is ticked at ``rate_hz`` with the target in the
-robot's base frame and the head's angles from /joint_states. While a goal runs, a latched
-``/gaze_control/look_at_active`` (std_msgs/Bool) says True: the gaze manager leaves the head alone.
+robot's base frame and the head's angles from /joint_states; a target out of view is looked for
+where it was last seen (the robot may be turning) until ``lost_timeout_s``. While a goal runs, a
+latched ``/gaze_control/look_at_active`` (std_msgs/Bool) says True: the gaze manager leaves the
+head alone.
 Every goal ends with a hold command (the head stops where it is) and a result whose ``status``
 says why; SUCCEEDED goals are actionlib-succeeded, PREEMPTED ones preempted, the rest aborted.
 """
@@ -165,6 +167,7 @@ class LookAtServer:
         self.active.publish(Bool(True))
         rate = rospy.Rate(self.config.rate_hz)
         last = rospy.get_time()
+        seen_at = None  # (point, frame) where the target was last seen, for when it is not
         try:
             while not rospy.is_shutdown():
                 now = rospy.get_time()
@@ -176,16 +179,18 @@ class LookAtServer:
                     return task.fail(Status.FAILED, f"no fresh /joint_states with "
                                      f"{self.kin.pan.name}, {self.kin.tilt.name} (last "
                                      f"{self.head.age_s():.1f} s ago); head stopped", now)
+                target = remembered = None
                 try:
                     target, own, frame = self._resolve(goal)
+                    seen_at = (own, frame)
                 except TargetUnavailable as err:
                     rospy.logwarn_throttle(2.0, f"look_at: {err}")
-                    target = None
-                tick = task.tick(now, target, head, dt)
+                    remembered = self._remembered(seen_at)
+                tick = task.tick(now, target, head, dt, remembered)
                 if tick.command is not None:
                     self.commander.send(tick.command)
                     if self.config.drive_eyes:
-                        self._send_eyes(own, frame)
+                        self._send_eyes(*seen_at)
                 if tick.outcome is not None:
                     return tick.outcome
                 if not (math.isnan(tick.pan_error) or math.isnan(tick.tilt_error)):
@@ -197,6 +202,15 @@ class LookAtServer:
             head = self.head.latest(math.inf)
             if head is not None:
                 self.commander.send(self.controller.hold(head))
+
+    def _remembered(self, seen_at: tuple | None) -> np.ndarray | None:
+        """Where the target was last seen, in the base frame now (the robot may have moved)."""
+        if seen_at is None:
+            return None
+        try:
+            return self._to_base(seen_at[1], seen_at[0])
+        except TargetUnavailable:
+            return None
 
     def _send_eyes(self, point: tuple[float, float, float], frame: str) -> None:
         msg = PointStamped()

@@ -149,6 +149,18 @@ class LookAtTask:
         pan_err, tilt_err = (0.0 if math.isnan(e) else e for e in self.errors)
         return Outcome(status, message, pan_err, tilt_err, self.elapsed(now_s))
 
+    def _search(self, remembered: Sequence[float] | None, current: HeadAngles,
+                dt: float) -> HeadCommand | None:
+        """The command toward where the target was last seen; None (hold) if unknown."""
+        if remembered is None:
+            return None
+        try:
+            ideal = self.controller.kin.solve(np.asarray(remembered, dtype=float),
+                                              start=self._ideal)
+        except GazeGeometryError:
+            return None
+        return self.controller.step(ideal, current, dt)
+
     def preempt(self, now_s: float) -> Outcome:
         return self._end(Status.PREEMPTED, f"preempted while looking at {self.goal.describe()}",
                          now_s)
@@ -166,8 +178,12 @@ class LookAtTask:
         return "; ".join(notes)
 
     def tick(self, now_s: float, target: Sequence[float] | None, current: HeadAngles,
-             dt: float) -> Tick:
-        """Advance the goal; ``target`` is the point in the base frame, None if unavailable."""
+             dt: float, remembered: Sequence[float] | None = None) -> Tick:
+        """Advance the goal; ``target`` is the point in the base frame, None if unavailable.
+
+        While it is unavailable the head turns to ``remembered`` (where the target was last
+        seen, in the base frame now) if given: a person lost from the camera's view while the
+        robot turns comes back into it; TARGET_LOST still ends the goal after lost_timeout_s."""
         goal, cfg = self.goal, self.config
         ideal = None
         reason = "not available"
@@ -183,7 +199,7 @@ class LookAtTask:
                                 f"lost {goal.describe()}: {reason} for "
                                 f"{now_s - self.last_seen_s:.1f} s", now_s)
                 return Tick(None, *self.errors, out)
-            return Tick(None, *self.errors)
+            return Tick(self._search(remembered, current, dt), *self.errors)
         self.last_seen_s = now_s
         self._ideal = ideal
         command = self.controller.step(ideal, current, dt)

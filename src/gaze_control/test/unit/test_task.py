@@ -92,6 +92,25 @@ def test_target_unavailable_for_too_long_is_lost(kin, controller):
     assert out.duration_s == pytest.approx(1.0 + TaskConfig().lost_timeout_s, abs=2 * DT)
 
 
+def test_a_lost_target_is_looked_for_where_it_was_last_seen(kin, controller):
+    """Seen straight ahead, then not; the robot turned, so where it was is now 37 deg left."""
+    head = SimulatedHead(kin)
+    task = LookAtTask(GoalSpec(TargetType.PERSON, "p1", track=True), controller, TaskConfig(), 0.0)
+    remembered = np.array([2.0, 1.5, 1.6])
+    for k in range(1, 100):
+        t = k * DT
+        seen = np.array([2.0, 0.0, 1.6]) if t < 0.2 else None
+        tick = task.tick(t, seen, head.angles, DT, None if seen is not None else remembered)
+        if tick.command is not None:
+            head.command(tick.command)
+        head.advance(DT)
+        if tick.outcome is not None:
+            break
+    assert tick.outcome.status == Status.TARGET_LOST, tick.outcome
+    assert tick.outcome.duration_s == pytest.approx(0.2 + TaskConfig().lost_timeout_s, abs=2 * DT)
+    assert head.pan == pytest.approx(math.atan2(1.5, 2.0), abs=math.radians(5))
+
+
 def test_a_short_gap_in_the_target_is_bridged(kin, controller):
     def flicker(t):
         return None if 0.5 < t < 0.8 else np.array([2.0, 1.0, 1.6])

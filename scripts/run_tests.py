@@ -49,7 +49,8 @@ class Tally:
             problem = case.find("failure")
             problem = problem if problem is not None else case.find("error")
             if problem is not None:
-                self.fail(name, problem.text or problem.get("message") or "")
+                # pytest gives a message attribute; rosunit only the text
+                self.fail(name, problem.get("message") or problem.text or "")
             elif case.find("skipped") is not None:
                 self.skipped += 1
             else:
@@ -64,8 +65,7 @@ class Tally:
 
 
 def excerpt(text: str, lines: int = REASON_LINES) -> str:
-    """A failure text's first line (rosunit puts the message there) and its last lines (pytest
-    ends its traceback with the message), indented, for the closing summary."""
+    """A failure's first line (the message) and its last lines, indented, for the summary."""
     all_lines = text.splitlines()
     kept = all_lines if len(all_lines) <= lines else [all_lines[0], "..."] + all_lines[1 - lines:]
     return "\n".join("    " + line[:200] for line in kept)

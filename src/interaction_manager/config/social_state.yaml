@@ -7,7 +7,8 @@ publish_engagement: true       # publish /humans/persons/<id>/engagement_status 
 intent_estimator: ""           # who wants to interact: "module:Class" built as Class(analyzer params); "" = geometric (default "")
 engagement_estimator: ""       # engagement: "module:Class" likewise; "" = geometric (default "")
 analyzer:
-  departure_s: 1.0             # unseen for this long: the person left (s, default 1)
+  departure_s: 3.0             # unseen for this long: the person left (s, default 3; the camera
+                               # loses people while the robot turns: not a departure)
   facing_tolerance_rad: 0.5    # the robot within this angle of a person's heading: facing (rad, default 0.5)
   interact_distance_m: 2.5     # wants to interact: closer than this (m, default 2.5) ...
   interact_hold_s: 2.0         # ... standing and facing the robot for this long (s, default 2)

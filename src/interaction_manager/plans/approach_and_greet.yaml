@@ -5,7 +5,9 @@ arguments:
   target: null                       # ROS4HRI person id (required)
   greeting: "Hello! I am ARI. How can I help you?"   # what the robot says
   timeout_s: 60.0                    # navigation timeout (s)
-places: [start, with_person, tracking, near, to_look, to_wave, look_done, wave_done, done, failed, lost]
+  face_height_m: 1.5                 # where to look for the face of someone out of view (m)
+places: [start, with_person, tracking, near, to_look, look_again, to_wave, look_done, wave_done,
+         done, failed, lost]
 initial_marking: {start: 1}
 terminal: {done: succeeded, failed: failed, lost: failed}
 transitions:
@@ -38,8 +40,22 @@ transitions:
   - name: look
     inputs: [to_look]
     action: {kind: look_at, target_type: person, target_id: "${target}", timeout: 5.0}
-    outcomes: {succeeded: look_done, failed: look_done}
+    outcomes: {succeeded: look_done, failed: look_again}
     explain: "looking at person ${target}"
+  # Out of the camera's view on arrival (the robot turned to face them): look where they were
+  # last seen, which brings them back into view; then greet anyway.
+  - name: look_where_seen
+    inputs: [look_again]
+    guard: "len(position(target)) == 2"
+    action: {kind: look_at, target_type: point, point: "${position(target) + [face_height_m]}",
+             frame_id: map, timeout: 5.0}
+    outcomes: {succeeded: look_done, failed: look_done}
+    explain: "person ${target} out of view: looking where they were last seen"
+  - name: nowhere_to_look
+    inputs: [look_again]
+    guard: "len(position(target)) != 2"
+    outputs: [look_done]
+    explain: "person ${target} out of view and their position unknown: greeting anyway"
   - name: wave
     inputs: [to_wave]
     action: {kind: gesture, name: wave, target_type: person, target_id: "${target}", timeout: 10.0}

@@ -55,11 +55,18 @@ class KnowledgeBase:
     def person(self, pid: Any) -> Mapping[str, Any]:
         return self._facts["people"].get(str(pid), {}) if pid else {}
 
+    def _position(self, pid: Any) -> list[float]:
+        """[x, y] in map where the person was last seen, [] if unknown."""
+        p = self.person(pid)
+        xy = [p.get("x"), p.get("y")]
+        return [float(v) for v in xy] if all(isinstance(v, (int, float)) for v in xy) else []
+
     def functions(self) -> dict[str, Callable[..., Any]]:
         """The guard functions, bound to this knowledge base."""
         return {
             "present": lambda pid: bool(self.person(pid).get("present", False)),
             "distance": lambda pid: float(self.person(pid).get("distance", math.inf)),
+            "position": self._position,
             "wants_to_interact": lambda pid: bool(self.person(pid).get("wants_to_interact")),
             "engagement": lambda pid: str(self.person(pid).get("engagement", "unknown")),
             "engaged": lambda pid: self.person(pid).get("engagement") == "engaged",

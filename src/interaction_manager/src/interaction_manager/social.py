@@ -42,7 +42,7 @@ POSTURE_NAMES = ("other", "standing", "sitting", "crouching", "laying")  # hri_m
 class SocialParams:
     """Tunables of the analyzer (defaults documented in config/social_state.yaml)."""
 
-    departure_s: float = 1.0
+    departure_s: float = 3.0
     facing_tolerance_rad: float = 0.5
     interact_distance_m: float = 2.5
     interact_hold_s: float = 2.0

@@ -62,6 +62,27 @@ def test_approach_and_greet_runs_look_and_wave_concurrently(library):
     assert w.state("approach_and_greet") == "succeeded"
 
 
+def test_approach_looks_where_the_person_was_seen_when_they_are_out_of_view(library):
+    w = World(library, auto={"say": "succeeded"})
+    w.people(p7={**person(1.2), "x": 3.0, "y": -1.0})
+    w.m.start("approach_and_greet", {"target": "p7"}, now=0.0)
+    w.step()
+    w.stub.finish("navigate")
+    w.step()
+    w.stub.finish("gesture")
+    w.stub.finish("look_at", "invalid")  # not tracked right now: the server knows no p7
+    w.step()
+    look = w.stub.started[-1]
+    assert (look.kind, look.params["target_type"], look.params["frame_id"]) == (
+        "look_at", "point", "map"
+    )
+    assert look.params["point"] == [3.0, -1.0, 1.5]
+    assert w.state("approach_and_greet") == "running"
+    w.stub.finish("look_at")
+    w.step()
+    assert w.stub.kinds()[-1] == "say" and w.state("approach_and_greet") == "succeeded"
+
+
 def test_approach_ends_cleanly_when_the_person_leaves(library):
     w = World(library)
     w.people(p7=person())

@@ -17,7 +17,9 @@ Modes:
 Memory: the head camera sees a narrow cone, so people (the target above all) drop out of view
 while the robot turns or goes around someone. A person out of view stays in the scene at their
 last pose (moved on at their last velocity for up to a second) for ``modes.memory_s``; a target
-unseen for that long ends the goal with TARGET_LOST.
+unseen for that long ends the goal with TARGET_LOST. A group is published with the members in
+view only: it keeps every member seen in it within ``memory_s`` (a group of three seen two at a
+time is still joined as a group of three).
 
 Safety: a step whose first predicted move would enter an obstacle margin deeper, or someone's
 intimate space, stops the forward motion; stale inputs stop the robot (the node aborts after a
@@ -115,7 +117,7 @@ class Navigator:
         self.goal: Goal | None = None
         self.u_prev = np.zeros(2)
         self.memory: dict[str, tuple[float, PersonState]] = {}
-        self.group_memory: dict[str, tuple[float, tuple[str, ...]]] = {}
+        self.group_memory: dict[str, dict[str, float]] = {}  # group -> member -> last seen in it
         self._reset_goal_state()
 
     # -- goal life cycle ------------------------------------------------------------------
@@ -360,14 +362,21 @@ class Navigator:
         for pid, p in obs.people.items():
             self.memory[pid] = (t, p)
         for gid, members in obs.groups.items():
-            self.group_memory[gid] = (t, tuple(members))
+            for other in self.group_memory.values():  # seen in this group now: not in another
+                for m in members:
+                    other.pop(m, None)
+            self.group_memory.setdefault(gid, {}).update(dict.fromkeys(members, t))
         self.memory = {k: v for k, v in self.memory.items() if t - v[0] <= keep}
-        self.group_memory = {k: v for k, v in self.group_memory.items() if t - v[0] <= keep}
+        self.group_memory = {
+            gid: kept
+            for gid, seen in self.group_memory.items()
+            if (kept := {m: s for m, s in seen.items() if t - s <= keep and m in self.memory})
+        }
         people = {}
         for pid, (seen, p) in self.memory.items():
             age = min(t - seen, 1.0)
             people[pid] = p if age <= 0 else replace(p, x=p.x + age * p.vx, y=p.y + age * p.vy)
-        groups = {gid: m for gid, (_, m) in self.group_memory.items()}
+        groups = {gid: tuple(sorted(m)) for gid, m in self.group_memory.items()}
         return replace(obs, people=people, groups=groups)
 
     def _group(self, obs: Observation, group_id: str) -> tuple[GroupState, list[PersonState]]:

@@ -175,3 +175,21 @@ def test_a_person_seen_just_before_the_goal_is_a_valid_target(config, bounds, ha
     out.see(Observation(0.0, (-2.0, 0.0, 0.0), {"p": person}, {}, *hall))
     rejected = out.start(goal, later)
     assert rejected.status == Status.INVALID_GOAL and "unknown person 'p'" in rejected.message
+
+
+def test_a_group_seen_two_members_at_a_time_is_joined_as_a_whole(config, bounds, hall):
+    # the camera publishes a group with the members in view only: g has three members, seen
+    # together once and then two at a time; the approach is for the group of three
+    a, b, c = (PersonState(2.0 + 0.8 * math.cos(k), 0.8 * math.sin(k), k + math.pi, id=pid)
+               for k, pid in ((0.0, "a"), (2.1, "b"), (4.2, "c")))
+    nav = Navigator(config, bounds)
+    nav.see(Observation(0.0, (-2.0, 0.0, 0.0), {"a": a, "b": b, "c": c},
+                        {"g": ("a", "b", "c")}, *hall))
+    two = Observation(1.0, (-2.0, 0.0, 0.0), {"a": a, "b": b}, {"g": ("a", "b")}, *hall)
+    assert nav.start(Goal(Target.GROUP, Mode.JOIN, target_id="g"), two) is None
+    nav.step(two)
+    cx, cy = nav.approach.centre
+    assert (cx, cy) == pytest.approx((2.0, 0.0), abs=0.05)  # the centre of all three
+    # c, seen in another group since, is no longer g's
+    nav.see(Observation(2.0, (-2.0, 0.0, 0.0), {"b": b, "c": c}, {"h": ("b", "c")}, *hall))
+    assert nav._remember(two).groups["g"] == ("a", "b")

@@ -5,7 +5,8 @@ It starts `roslaunch spring_bringup stack.launch` on its own master (a free port
 beside other stacks; the monitor page gets a free port and a fresh token too, printed at start),
 then:
   1. waits for the fake ARI and the behaviour servers (a missing one is named: the scenario then
-     fails where it needs it, saying so);
+     fails where it needs it, saying so), the world's timeline held meanwhile (the navigation's
+     solver compiles for half a minute or more on a loaded machine), then starts it;
   2. runs the interaction manager's scenario (interaction_manager/demo_scenario.py) on the
      world's timeline: a person walks in and looks at the robot -> approach_and_greet; a member
      of the group of three calls the robot -> join_group; someone asks for the reception desk
@@ -143,7 +144,8 @@ def main() -> int:
     started = time.monotonic()
     with open(log_path, "w") as log:
         stack = subprocess.Popen(
-            ["roslaunch", "-p", str(port), "spring_bringup", "stack.launch", f"world:={world}"],
+            ["roslaunch", "-p", str(port), "spring_bringup", "stack.launch", f"world:={world}",
+             "hold_timeline:=true"],
             stdout=log,
             stderr=subprocess.STDOUT,
             start_new_session=True,
@@ -169,6 +171,7 @@ def main() -> int:
         if not has_node("interaction_manager", "demo_scenario.py"):
             steps.append(("waiting-room interaction scenario", ["demo_scenario.py is not built"]))
         else:
+            timeline = start_timeline(rospy)  # noqa: F841 - kept alive, see there
             print("[demo] running the interaction manager's waiting-room scenario")
             rc = subprocess.call(["rosrun", "interaction_manager", "demo_scenario.py"])
             failures = [] if rc == 0 else [f"demo_scenario.py exited {rc} (its summary is above)"]
@@ -180,6 +183,16 @@ def main() -> int:
     finally:
         stop(stack)
     return report(steps, started, world)
+
+
+def start_timeline(rospy):  # noqa: ANN001, ANN201 - the rospy module; its latched Publisher
+    """The world's events run from now (the fake ARI held them while the stack started)."""
+    from std_msgs.msg import Empty
+
+    pub = rospy.Publisher("/fake_ari/start_timeline", Empty, queue_size=1, latch=True)
+    pub.publish(Empty())
+    print("[demo] world timeline started (t = 0)")
+    return pub  # kept while the scenario runs: a latched message needs its publisher
 
 
 def report(steps: list[tuple[str, list[str]]], started: float, world: str) -> int:

@@ -12,6 +12,8 @@ odom_noise_linear: 0.0          # std of the relative error of each step's dista
 odom_noise_angular: 0.0         # std of the relative error of each step's rotation in odometry (1), default 0
 collision_report_period_s: 1.0  # while a collision lasts, ~collision and the log repeat at most this often (s), default 1
 look_at_timeout_s: 0.0          # eyes go back to rest this long after the last /robot_face/look_at (s); 0 = hold, default 0
+hold_timeline: false            # people stand still at their initial poses (perceived, published) and the world's
+                                # timeline waits until a message on ~start_timeline (std_msgs/Empty), default false
 controllers:                    # trajectory controllers: /<name>/command -> joints whose names start with the prefix
   head_controller: head_
   arm_left_controller: arm_left_

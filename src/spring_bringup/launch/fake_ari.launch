@@ -12,6 +12,8 @@
   <arg name="people_config" default="$(find ari_fake_robot)/config/people.yaml"
        doc="people simulation, perception and ROS4HRI publishing parameters"/>
   <arg name="robot" default="true" doc="include robot.launch (false if already included)"/>
+  <arg name="hold_timeline" default="false"
+       doc="people wait and the world's timeline starts on a message on /fake_ari/start_timeline"/>
 
   <include if="$(arg robot)" file="$(find spring_bringup)/launch/robot.launch"/>
   <param name="/world_file" value="$(arg world_file)"/>
@@ -19,5 +21,6 @@
     <rosparam command="load" file="$(arg config)"/>
     <rosparam command="load" ns="people" file="$(arg people_config)"/>
     <param name="world_file" value="$(arg world_file)"/>
+    <param name="hold_timeline" value="$(arg hold_timeline)"/>
   </node>
 </launch>

@@ -3,10 +3,13 @@
      Each behaviour package adds one include line below. -->
 <launch>
   <arg name="world" default="waiting_room" doc="world file name in spring_bringup/worlds (without .yaml)"/>
+  <arg name="hold_timeline" default="false"
+       doc="the world's timeline starts on a message on /fake_ari/start_timeline (the demo's)"/>
 
   <!-- the robot and its perception -->
   <include file="$(find spring_bringup)/launch/fake_ari.launch">
     <arg name="world" value="$(arg world)"/>
+    <arg name="hold_timeline" value="$(arg hold_timeline)"/>
   </include>
 
   <!-- behaviour generation and management -->

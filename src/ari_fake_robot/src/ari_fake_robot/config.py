@@ -58,6 +58,7 @@ class FakeAriConfig:
     odom_noise_angular: float = 0.0
     collision_report_period_s: float = 1.0
     look_at_timeout_s: float = 0.0
+    hold_timeline: bool = False
     controllers: Mapping[str, str] = field(default_factory=lambda: dict(DEFAULT_CONTROLLERS))
     initial_joints: Mapping[str, float] = field(default_factory=dict)
     local_grid: LocalGridConfig = field(default_factory=LocalGridConfig)
@@ -103,6 +104,8 @@ class FakeAriConfig:
                 if isinstance(value, bool) or not isinstance(value, int | float):
                     raise ValueError(f"{key}: {value!r} must be a number")
                 data[key] = float(value)
+        if "hold_timeline" in data and not isinstance(data["hold_timeline"], bool):
+            raise ValueError(f"hold_timeline: {data['hold_timeline']!r} must be true or false")
         if "seed" in data and (isinstance(data["seed"], bool) or not isinstance(data["seed"], int)):
             raise ValueError(f"seed: {data['seed']!r} must be an integer")
         for key in ("controllers", "initial_joints"):

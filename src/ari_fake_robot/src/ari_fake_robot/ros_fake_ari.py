@@ -25,7 +25,7 @@ from spring_common.robot_model import Frames, RobotModel
 from spring_common.ros_robot import load_base_limits, load_frames, load_robot_model
 from spring_common.ros_tf import TF_ERRORS, apply_transform
 from spring_common.world import World, load_world
-from std_msgs.msg import String
+from std_msgs.msg import Empty, String
 from trajectory_msgs.msg import JointTrajectory
 
 from ari_fake_robot.base import BaseSim, BaseSimConfig, StaticClearance
@@ -140,8 +140,20 @@ class FakeAri:
         perception = Perception(cfg.perception, rng, self.world.occupancy())  # line of sight
         publisher = PeoplePublisher(cfg.publisher, reference_frame=self.frames.map)
         self._people_t = rospy.Time.now().to_sec()
-        self._people_t0 = self._people_t
+        self._people_t0 = self._people_t  # the world timeline's t = 0
+        self._perception_t0 = self._people_t  # the perception's clock, never reset
+        self._timeline_held = self.config.hold_timeline
+        if self._timeline_held:
+            rospy.Subscriber("~start_timeline", Empty, self._on_start_timeline, queue_size=1)
+            rospy.loginfo("fake ARI: the world's timeline waits for ~start_timeline")
         return sim, perception, publisher
+
+    def _on_start_timeline(self, _msg: Empty) -> None:
+        with self.lock:
+            if self._timeline_held:
+                self._timeline_held = False
+                self._people_t0 = rospy.Time.now().to_sec()
+                rospy.loginfo("fake ARI: the world's timeline starts now (t = 0)")
 
     # -- callbacks: validate and store ------------------------------------------------------
     def refuse(self, message: str) -> None:
@@ -309,12 +321,14 @@ class FakeAri:
         with self.lock:
             robot = self.base.pose
             camera = self._link_in_map(self.frames.camera)
+            held, t0 = self._timeline_held, self._people_t0
         camera_pose = (camera[0, 3], camera[1, 3], math.atan2(camera[1, 0], camera[0, 0]))
-        dt = min(max(now - self._people_t, 0.0), 0.5)
+        dt = 0.0 if held else min(max(now - self._people_t, 0.0), 0.5)
         self._people_t = now
+        t_world = 0.0 if held else now - t0
         try:
-            sim.step(now - self._people_t0, dt, robot[:2], self.base.config.radius_m)
-            obs = perception.observe(now - self._people_t0, camera_pose, sim.ground_truth())
+            sim.step(t_world, dt, robot[:2], self.base.config.radius_m)
+            obs = perception.observe(now - self._perception_t0, camera_pose, sim.ground_truth())
             publisher.publish(stamp, obs, sim.groups(), sim.pop_speech())
         except Exception as err:  # noqa: BLE001 - a people bug must not stop the robot
             rospy.logerr_throttle(5.0, f"fake ARI: people simulation failed: {err!r}")

@@ -23,6 +23,7 @@ def test_shipped_config_loads_with_its_defaults():
     assert cfg.controllers["head_controller"] == "head_"
     assert cfg.local_grid.range_m == 5.0 and cfg.local_grid.unknown == -1
     assert cfg.eyes.max_yaw_rad == pytest.approx(0.35)
+    assert cfg.hold_timeline is False
 
 
 @pytest.mark.parametrize("overrides, message", [
@@ -31,6 +32,7 @@ def test_shipped_config_loads_with_its_defaults():
     ({"rate_hz": "fast"}, "rate_hz: 'fast' must be a number"),
     ({"odom_noise_linear": -1}, "odom_noise_linear: -1.0 must be"),
     ({"seed": 1.5}, "seed: 1.5 must be an integer"),
+    ({"hold_timeline": "yes"}, "hold_timeline: 'yes' must be true or false"),
     ({"local_grid": {"range": 3}}, r"local_grid: unknown parameter\(s\) \['range'\]"),
     ({"local_grid": {"p_free": 0.7}}, "p_free < 0.5 < p_occupied"),
     ({"local_grid": {"unknown": 3}}, "unknown=3 must be -1 or 50"),

@@ -149,17 +149,15 @@ class LookAtTask:
         pan_err, tilt_err = (0.0 if math.isnan(e) else e for e in self.errors)
         return Outcome(status, message, pan_err, tilt_err, self.elapsed(now_s))
 
-    def _search(self, remembered: Sequence[float] | None, current: HeadAngles,
-                dt: float) -> HeadCommand | None:
-        """The command toward where the target was last seen; None (hold) if unknown."""
-        if remembered is None:
-            return None
+    def _solve(self, point: Sequence[float] | None) -> tuple[HeadAngles | None, str]:
+        """The head angles that look at ``point`` (base frame), or None and why not."""
+        if point is None:
+            return None, "not available"
         try:
-            ideal = self.controller.kin.solve(np.asarray(remembered, dtype=float),
-                                              start=self._ideal)
-        except GazeGeometryError:
-            return None
-        return self.controller.step(ideal, current, dt)
+            return self.controller.kin.solve(np.asarray(point, dtype=float),
+                                             start=self._ideal), ""
+        except GazeGeometryError as err:
+            return None, str(err)
 
     def preempt(self, now_s: float) -> Outcome:
         return self._end(Status.PREEMPTED, f"preempted while looking at {self.goal.describe()}",
@@ -185,21 +183,16 @@ class LookAtTask:
         seen, in the base frame now) if given: a person lost from the camera's view while the
         robot turns comes back into it; TARGET_LOST still ends the goal after lost_timeout_s."""
         goal, cfg = self.goal, self.config
-        ideal = None
-        reason = "not available"
-        if target is not None:
-            try:
-                ideal = self.controller.kin.solve(np.asarray(target, dtype=float),
-                                                  start=self._ideal)
-            except GazeGeometryError as err:
-                reason = str(err)
+        ideal, reason = self._solve(target)
         if ideal is None:
             if now_s - self.last_seen_s >= cfg.lost_timeout_s:
                 out = self._end(Status.TARGET_LOST,
                                 f"lost {goal.describe()}: {reason} for "
                                 f"{now_s - self.last_seen_s:.1f} s", now_s)
                 return Tick(None, *self.errors, out)
-            return Tick(self._search(remembered, current, dt), *self.errors)
+            searched, _ = self._solve(remembered)  # None: hold the head where it is
+            command = None if searched is None else self.controller.step(searched, current, dt)
+            return Tick(command, *self.errors)
         self.last_seen_s = now_s
         self._ideal = ideal
         command = self.controller.step(ideal, current, dt)

@@ -129,7 +129,6 @@ class JointStates:
             return {j: self._positions[j] for j in joints}
 
 
-
 class GestureServer:
     """Owns the controllers' command topics and the two action servers."""
 

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import actionlib
 import rospy
 
 
 def end_goal(
-    server: actionlib.SimpleActionServer, node: str, status: str, result, message: str
-) -> None:  # noqa: ANN001 - result: the action's Result message
+    server: actionlib.SimpleActionServer, node: str, status: str, result: Any, message: str
+) -> None:
     """Ends the current goal of ``server`` from the result's status name and logs it.
 
     ``status`` "SUCCEEDED" sets it succeeded, "PREEMPTED" preempted, anything else aborted (the

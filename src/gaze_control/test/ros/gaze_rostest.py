@@ -21,6 +21,7 @@ from gaze_control.geometry import HeadKinematics
 from geometry_msgs.msg import PointStamped, Twist
 from sensor_msgs.msg import JointState
 from spring_common.robot_model import RobotModel
+from spring_common.ros_tf import apply_transform
 from spring_common.testing import wait_for
 from std_msgs.msg import Bool, String
 from trajectory_msgs.msg import JointTrajectory
@@ -88,14 +89,14 @@ class GazeOnFakeAri(unittest.TestCase):
                         f"TF {source} -> {target}")
 
     def point_in_base(self, frame, xyz=(0.0, 0.0, 0.0)):
-        tf = self.lookup("base_footprint", frame)
-        t, q = tf.transform.translation, tf.transform.rotation
-        x, y, z, w = q.x, q.y, q.z, q.w
-        rot = np.array([
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-        return rot @ np.asarray(xyz, float) + [t.x, t.y, t.z]
+        return apply_transform(self.lookup("base_footprint", frame), xyz)
+
+    def tracked_ahead(self, pid, min_x):
+        """``pid`` is seen now (the fake ARI publishes person_<id> only while its camera tracks
+        them; an old frame stays in TF) and farther ahead than ``min_x``."""
+        tf = self.lookup("base_footprint", f"person_{pid}")
+        fresh = (rospy.Time.now() - tf.header.stamp).to_sec() < 0.3
+        return fresh and apply_transform(tf, (0.0, 0.0, 0.0))[0] > min_x
 
     def gaze_misalignment(self, point_base):
         """Angle between the eyes' x axis (TF of sellion_link) and the direction to a point."""
@@ -175,7 +176,7 @@ class GazeOnFakeAri(unittest.TestCase):
     def test_04b_person_walking_out_of_sight_is_lost(self):
         # w2 walks on the robot's left to behind it: the head follows to its pan limit, the
         # camera loses w2, the goal ends TARGET_LOST (within one loop of its walk)
-        wait_for(lambda: self.point_in_base("person_w2")[0] > 0.5, 2 * T, "walker w2 ahead")
+        wait_for(lambda: self.tracked_ahead("w2", 0.5), 2 * T, "walker w2 ahead, tracked")
         self.send(LookAtGoal.TARGET_PERSON, "w2", timeout=0.0, track=True)
         res = self.result(timeout=2 * T)
         self.assertEqual(res.status, LookAtResult.TARGET_LOST, res.message)

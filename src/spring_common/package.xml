@@ -9,6 +9,7 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>actionlib</exec_depend>
+  <exec_depend>spring_nvb_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <test_depend>rostest</test_depend>

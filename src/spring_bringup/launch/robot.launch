@@ -1,13 +1,15 @@
 <!-- ARI's description and constants on the parameter server, and the link frames.
      roslaunch spring_bringup robot.launch
      /robot_description: urdf/ari.urdf; /mobile_base_controller/*: config/robot/base.yaml;
-     /robot/frames/*: config/robot/frames.yaml; robot_state_publisher turns /joint_states
-     into TF for the links below base_footprint. -->
+     /robot/frames/*: config/robot/frames.yaml; /robot/ownership/*: config/robot/ownership.yaml
+     (who may command each part); robot_state_publisher turns /joint_states into TF for the
+     links below base_footprint. -->
 <launch>
   <param name="/robot_description" textfile="$(find spring_bringup)/urdf/ari.urdf"/>
   <rosparam command="load" ns="/mobile_base_controller"
             file="$(find spring_bringup)/config/robot/base.yaml"/>
   <rosparam command="load" ns="/robot/frames" file="$(find spring_bringup)/config/robot/frames.yaml"/>
+  <rosparam command="load" ns="/robot/ownership" file="$(find spring_bringup)/config/robot/ownership.yaml"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
     <param name="publish_frequency" value="50.0"/>
   </node>

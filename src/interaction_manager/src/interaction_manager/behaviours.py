@@ -40,7 +40,15 @@ _STATUS = {
     6: "failed",
 }
 # play_motion-style gesture error codes -> outcome
-_GESTURE = {1: "succeeded", -1: "invalid", -3: "failed", -5: "failed", -6: "failed", -42: "failed"}
+_GESTURE = {
+    1: "succeeded",
+    -1: "invalid",  # MOTION_NOT_FOUND
+    -2: "invalid",  # INVALID_GOAL
+    -3: "failed",
+    -5: "failed",
+    -6: "failed",
+    -42: "failed",
+}
 
 
 def _number(name: str, value: Any) -> float:
@@ -161,6 +169,7 @@ def synthesize(
 ) -> float:
     """Speak ``text`` into a WAV file with espeak-ng; returns its duration (s).
 
+    The text follows ``--``, so a text beginning with ``-`` is spoken, not read as an option.
     Raises BehaviourError when espeak-ng is missing or fails (the say action then fails with it).
     """
     exe = shutil.which("espeak-ng")
@@ -171,7 +180,7 @@ def synthesize(
     wav_path.parent.mkdir(parents=True, exist_ok=True)
     try:
         subprocess.run(
-            [exe, "-v", voice, "-s", str(words_per_minute), "-w", str(wav_path), text],
+            [exe, "-v", voice, "-s", str(words_per_minute), "-w", str(wav_path), "--", text],
             check=True, capture_output=True, timeout=timeout_s,
         )  # fmt: skip
     except (subprocess.CalledProcessError, subprocess.TimeoutExpired, OSError) as err:

@@ -9,7 +9,8 @@ and knowledge base):
   transition with an ``event``, that event is being handled.
 - **Firing** is atomic: consume the input tokens, write ``set`` facts, send ``emit`` outputs,
   cancel the actions named in ``cancel`` (their outcome is ``preempted``), produce the output
-  tokens, then start the ``action`` if any. An action runs asynchronously; when it ends, its
+  tokens, then start the ``action`` if any. When a cancelled action's route ends the run (a
+  terminal place), the firing stops there: no output tokens, no action. An action runs asynchronously; when it ends, its
   outcome puts one token in each place of its route (``outcomes``; a missing route uses the
   ``failed`` one).
 - **Steps.** ``step(now)`` runs to quiescence: first every pending action outcome is routed, then
@@ -250,6 +251,8 @@ class PlanRun:
             if ra.request.transition in t.cancel:
                 self._port.cancel(rid)
                 self._route(rid, ActionOutcome("preempted", f"cancelled by {t.name}"), now)
+        if self.state != RUNNING:  # a cancelled action's route ended the run: nothing more
+            return
         self._produce(t.outputs, now)
         self.history.append(Firing(now, t.name, explanation, event))
         if t.action:

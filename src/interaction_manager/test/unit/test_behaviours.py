@@ -54,6 +54,7 @@ def test_bad_parameters_raise(kind, params, message):
         ("look_at", 5, "target_lost"),
         ("gesture", 1, "succeeded"),
         ("gesture", -1, "invalid"),
+        ("gesture", -2, "invalid"),  # INVALID_GOAL
         ("gesture", -3, "failed"),
         ("navigate", 99, "failed"),
     ],
@@ -69,3 +70,9 @@ def test_say_writes_a_wav(tmp_path):
         assert w.getnframes() > 0
     with pytest.raises(BehaviourError, match="empty text"):
         synthesize("  ", tmp_path / "empty.wav")
+
+
+def test_say_speaks_text_that_begins_with_a_dash(tmp_path):
+    """espeak-ng would read "-v ..." as its voice option; the text follows ``--``."""
+    duration = synthesize("-v is not an option", tmp_path / "dash.wav")
+    assert 0.8 < duration < 5.0, f"{duration} s is not the sentence spoken"

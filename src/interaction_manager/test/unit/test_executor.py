@@ -455,3 +455,36 @@ def test_a_failure_names_its_own_cause_not_an_earlier_best_effort_one(port):
     run.post_event(Event("quit"))
     run.step(0.2)
     assert (run.state, run.message) == (FAILED, "reached failed: gave up on request")
+
+
+def test_a_cancel_that_ends_the_run_stops_the_firing_there(port):
+    """The cancelled action's ``preempted`` route reaches ``failed``: the run ends once, with
+    that cause; the cancelling transition produces no tokens and starts no action."""
+    n = net(
+        [
+            {"name": "fork", "inputs": ["a"], "outputs": ["b", "c"]},
+            {
+                "name": "track",
+                "inputs": ["b"],
+                "action": {"kind": "look_at", "target_id": "p1"},
+                "outcomes": {"succeeded": "d", "failed": "failed", "preempted": "failed"},
+            },
+            {
+                "name": "greet",
+                "inputs": ["c"],
+                "outputs": ["d"],
+                "cancel": ["track"],
+                "action": say("hello"),
+                "outcomes": {"succeeded": "done", "failed": "failed"},
+            },
+        ]
+    )
+    run = PlanRun(n, {}, 0.0, port)
+    run.step(0.0)
+    assert run.state == FAILED, run.message
+    assert run.message == "look_at of transition 'track' preempted: cancelled by greet"
+    assert [r.transition for r in port.started] == ["track"], "greet's action was started"
+    assert run.marking.get("d", 0) == 0, "greet's output tokens were produced"
+    assert run.running == {}
+    ends = [f for f in run.history if not f.transition and "failed:" in f.explanation]
+    assert len(ends) == 1, [f.explanation for f in run.history]

@@ -10,9 +10,9 @@ and knowledge base):
 - **Firing** is atomic: consume the input tokens, write ``set`` facts, send ``emit`` outputs,
   cancel the actions named in ``cancel`` (their outcome is ``preempted``), produce the output
   tokens, then start the ``action`` if any. When a cancelled action's route ends the run (a
-  terminal place), the firing stops there: no output tokens, no action. An action runs asynchronously; when it ends, its
-  outcome puts one token in each place of its route (``outcomes``; a missing route uses the
-  ``failed`` one).
+  terminal place), the firing stops there: no output tokens, no action. An action runs
+  asynchronously; when it ends, its outcome puts one token in each place of its route
+  (``outcomes``; a missing route uses the ``failed`` one).
 - **Steps.** ``step(now)`` runs to quiescence: first every pending action outcome is routed, then
   enabled event-less transitions fire one at a time, then the oldest pending event is handled:
   every transition waiting for it that is enabled fires (at most once each, enabling re-checked

@@ -1,6 +1,10 @@
 # The interaction manager node (nodes/interaction_manager_node.py), loaded as ~ parameters.
 # plans_dir and world_file are set by launch/interaction_manager.launch.
 autostart: [warmup]                 # plans started at start-up, in order (default [warmup])
+autonomous: true                    # start the autostart plans; false: the manager runs, no plan starts
+                                    # until plans.py or the monitor starts one (launch arg; default true)
+external_hold_s: 30.0               # after the last goal of another client on a behaviour server ends, the
+                                    # plans start no new interaction for this long (s, default 30)
 rate_hz: 10.0                       # step rate of the plans (Hz, default 10)
 status_period_s: 1.0                # ~plans and ~interaction_state are republished at least this often (s, default 1)
 social_state_topic: /interaction_manager/social_state   # SocialState input (default as here)

@@ -1,11 +1,13 @@
 <!-- The interaction manager with its social state analyzer and the scripted dialogue stand-in.
      roslaunch interaction_manager interaction_manager.launch
-     roslaunch interaction_manager interaction_manager.launch autostart:="[]" dialogue:=false
+     roslaunch interaction_manager interaction_manager.launch autonomous:=false dialogue:=false
      The world's named places come from /world_file (set by fake_ari.launch) unless world_file is given. -->
 <launch>
   <arg name="world_file" default="" doc="world file for the named places ('' = the /world_file parameter)"/>
   <arg name="plans_dir" default="$(find interaction_manager)/plans" doc="folder of the plan files"/>
   <arg name="autostart" default="[warmup]" doc="plans started at start-up (YAML list)"/>
+  <arg name="autonomous" default="true"
+       doc="start the autostart plans; false: the manager runs but starts no plan by itself"/>
   <arg name="social" default="true" doc="run the social state analyzer"/>
   <arg name="dialogue" default="true" doc="run the scripted conversational stand-in"/>
 
@@ -14,6 +16,7 @@
     <param name="plans_dir" value="$(arg plans_dir)"/>
     <param name="world_file" value="$(arg world_file)"/>
     <rosparam param="autostart" subst_value="true">$(arg autostart)</rosparam>
+    <param name="autonomous" value="$(arg autonomous)"/>
   </node>
   <node if="$(arg social)" pkg="interaction_manager" type="social_state_node.py" name="social_state" output="screen">
     <rosparam command="load" file="$(find interaction_manager)/config/social_state.yaml"/>

@@ -1,4 +1,5 @@
-# Between interactions: glance around now and then and make small alive gestures.
+# Between interactions: glance around now and then and make small alive gestures; nothing while
+# goals of other clients hold the planner (external_hold()).
 name: idle
 description: Glance left and right now and then and make small alive gestures (best effort).
 arguments:
@@ -9,6 +10,7 @@ initial_marking: {resting: 1}
 terminal: {done: succeeded}
 transitions:
   - name: glance
+    guard: "not external_hold()"
     inputs: [resting]
     after_s: "${period_s}"
     action:
@@ -20,6 +22,7 @@ transitions:
     outcomes: {succeeded: glanced, failed: glanced}
     explain: "idle: glancing around"
   - name: look_ahead
+    guard: "not external_hold()"
     inputs: [glanced]
     after_s: "${period_s / 2}"
     action:
@@ -31,6 +34,7 @@ transitions:
     outcomes: {succeeded: alive_done, failed: alive_done}
     explain: "idle: looking ahead"
   - name: alive
+    guard: "not external_hold()"
     inputs: [alive_done]
     after_s: "${period_s / 2}"
     action: {kind: gesture, name: "${motion}", timeout: 10.0}

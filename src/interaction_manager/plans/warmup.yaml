@@ -1,5 +1,7 @@
 # Started with the manager. The social monitoring task: it watches the social state and the
 # dialogue and starts the interaction plans, with `idle` in between.
+# While goals of other clients run on the behaviour servers (and external_hold_s after),
+# external_hold() is true: no new interaction is noticed or started (the keyboard outranks it).
 name: warmup
 description: >-
   Start-up plan: starts idle, then watches the social and dialogue state and starts
@@ -28,7 +30,7 @@ transitions:
     inputs: [watching]
     outputs: [to_greet]
     guard: >-
-      not any_plan_running('approach_and_greet', 'join_group', 'guide')
+      not external_hold() and not any_plan_running('approach_and_greet', 'join_group', 'guide')
       and (group_of(event.person) == '' or group_of(event.person) != group_joined)
     set: {candidate: "${event.person}"}
     action: {kind: stop_plan, plan: idle}
@@ -36,6 +38,7 @@ transitions:
     explain: "person ${event.person} wants to interact: ${event.reason}"
   - name: greet
     inputs: [to_greet, idle_stopped]
+    guard: "not external_hold()"
     outputs: [watching]
     set: {interactions: "${interactions + 1}"}
     action: {kind: start_plan, plan: approach_and_greet, args: {target: "${candidate}"}, wait: true}
@@ -47,7 +50,7 @@ transitions:
     inputs: [watching]
     outputs: [to_join]
     guard: >-
-      event.intent == 'call_robot' and group_of(event.speaker) != ''
+      event.intent == 'call_robot' and group_of(event.speaker) != '' and not external_hold()
       and not any_plan_running('join_group', 'guide')
     set: {candidate: "${group_of(event.speaker)}"}
     action: {kind: stop_plan, plan: idle}
@@ -61,14 +64,15 @@ transitions:
     outputs: [watching, looking_at_caller]
     guard: >-
       event.intent == 'call_robot' and group_of(event.speaker) == '' and present(event.speaker)
-      and not any_plan_running('join_group', 'guide')
+      and not external_hold() and not any_plan_running('join_group', 'guide')
     set: {caller: "${event.speaker}"}
     action: {kind: look_at, target_type: person, target_id: "${event.speaker}", timeout: 3.0}
     outcomes: {succeeded: [], failed: []}
     explain: "${event.speaker} called the robot: looking at them to see their group"
   - name: caller_group_seen
     inputs: [looking_at_caller, watching]
-    guard: "group_of(caller) != '' and not any_plan_running('join_group', 'guide')"
+    guard: >-
+      group_of(caller) != '' and not external_hold() and not any_plan_running('join_group', 'guide')
     outputs: [to_join]
     set: {candidate: "${group_of(caller)}"}
     action: {kind: stop_plan, plan: idle}
@@ -80,7 +84,7 @@ transitions:
     explain: "${caller} called the robot but no group of theirs came into view: not joining"
   - name: join                       # waits for a running approach or guide to end
     inputs: [to_join, idle_stopped]
-    guard: "not any_plan_running('approach_and_greet', 'guide')"
+    guard: "not external_hold() and not any_plan_running('approach_and_greet', 'guide')"
     outputs: [watching]
     set: {interactions: "${interactions + 1}", group_joined: "${candidate}"}
     action: {kind: start_plan, plan: join_group, args: {group: "${candidate}"}, wait: true}
@@ -91,14 +95,16 @@ transitions:
     event: intent
     inputs: [watching]
     outputs: [to_guide]
-    guard: "event.intent == 'guide_request' and event.place in places and not plan_running('guide')"
+    guard: >-
+      event.intent == 'guide_request' and event.place in places and not external_hold()
+      and not plan_running('guide')
     set: {candidate: "${event.speaker}", place_wanted: "${event.place}"}
     action: {kind: stop_plan, plan: idle}
     outcomes: {succeeded: idle_stopped, failed: idle_stopped}
     explain: "${event.speaker} asked for the ${event.place}: '${event.text}'"
   - name: guide_person               # waits for a running approach or join to end
     inputs: [to_guide, idle_stopped]
-    guard: "not any_plan_running('approach_and_greet', 'join_group')"
+    guard: "not external_hold() and not any_plan_running('approach_and_greet', 'join_group')"
     outputs: [watching]
     set: {interactions: "${interactions + 1}"}
     action:

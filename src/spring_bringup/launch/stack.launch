@@ -1,8 +1,10 @@
 <!-- The full SPRING non-verbal behaviour stack on the fake ARI.
-     roslaunch spring_bringup stack.launch world:=waiting_room
+     roslaunch spring_bringup stack.launch world:=waiting_room [autonomous:=false]
      Each behaviour package adds one include line below. -->
 <launch>
   <arg name="world" default="waiting_room" doc="world file name in spring_bringup/worlds (without .yaml)"/>
+  <arg name="autonomous" default="true"
+       doc="the manager starts its plans (warmup) itself; false: plans start from plans.py or the monitor"/>
   <arg name="hold_timeline" default="false"
        doc="the world's timeline starts on a message on /fake_ari/start_timeline (the demo's)"/>
 
@@ -16,6 +18,8 @@
   <include file="$(find social_mpc_nav)/launch/social_mpc.launch"/>
   <include file="$(find gaze_control)/launch/gaze.launch"/>
   <include file="$(find gesture_generation)/launch/gesture.launch"/>
-  <include file="$(find interaction_manager)/launch/interaction_manager.launch"/>
+  <include file="$(find interaction_manager)/launch/interaction_manager.launch">
+    <arg name="autonomous" value="$(arg autonomous)"/>
+  </include>
   <include file="$(find interaction_manager)/launch/monitor.launch"/>
 </launch>

@@ -23,6 +23,10 @@ RESERVED_KEYS: dict[str, Any] = {
     "plans": {},  # plan name -> status ("running", "succeeded", "failed", "stopped")
     "now": 0.0,  # time (s) of the latest step
     "event": {},  # the event being handled (name + payload), {} outside event handling
+    # goals of other clients and the hold they put on new interactions (interaction_manager.
+    # external): autonomous, held, remaining_s (-1 while they run), reason, external_goals
+    "autonomy": {"autonomous": True, "held": False, "remaining_s": 0.0, "reason": "",
+                 "external_goals": []},
 }
 
 
@@ -78,6 +82,7 @@ class KnowledgeBase:
             "any_plan_running": lambda *names: any(
                 self._facts["plans"].get(str(n)) == "running" for n in names
             ),
+            "external_hold": lambda: bool(self._facts["autonomy"].get("held", False)),
             "why": lambda pid: str(self.person(pid).get("reason", "")),
             "place": lambda name: list(self._facts["places"].get(str(name), [])),
             "words": lambda name: str(name).replace("_", " "),

@@ -8,6 +8,11 @@ a server that disappears while a goal runs ends that goal as ``failed`` (checked
 Cancelling a navigation goal also publishes one zero twist on ``stop_topic``, so that the robot
 stops even if the server is gone.
 
+Other clients: each server's ``<server>/status`` feeds :class:`interaction_manager.external.
+ExternalGoals`. A goal of another client wins: the server preempts the manager's goal, whose plan
+sees ``preempted`` with "overridden by another client of <server>"; while that goal runs, a new
+goal of the manager for the same server is not sent and ends the same way at once.
+
 ``say``: publishes ``spring_nvb_msgs/RobotSpeech`` (text, addressee, WAV path, duration) on
 ``speech_topic`` after synthesising the text with espeak-ng into ``wav_dir``; the action lasts
 the utterance's duration (the robot is speaking), then succeeds.
@@ -24,11 +29,12 @@ from typing import Any
 
 import actionlib
 import rospy
-from actionlib_msgs.msg import GoalStatus
+from actionlib_msgs.msg import GoalStatus, GoalStatusArray
 from geometry_msgs.msg import Pose2D, Twist
 
 from interaction_manager.actions import ActionOutcome, ActionRequest
 from interaction_manager.behaviours import BehaviourError, goal_fields, outcome_of, synthesize
+from interaction_manager.external import ExternalGoals
 from spring_nvb_msgs.msg import (
     GestureAction,
     GestureGoal,
@@ -87,9 +93,11 @@ def _goal(kind: str, fields: dict[str, Any]) -> Any:
 class BehaviourController:
     """Implements interaction_manager.manager.BehaviourPort over actionlib."""
 
-    def __init__(self, config: BehaviourConfig, places: dict[str, Any]) -> None:
+    def __init__(self, config: BehaviourConfig, places: dict[str, Any],
+                 external: ExternalGoals | None = None) -> None:
         self.config = config
         self.places = places
+        self.external = external or ExternalGoals(rospy.get_name())
         self._lock = threading.RLock()
         servers = {"navigate": config.navigate_server, "look_at": config.look_at_server,
                    "gesture": config.gesture_server}  # fmt: skip
@@ -105,6 +113,33 @@ class BehaviourController:
         self._count = 0
         self._available: dict[str, bool] = {}
         self._polled_at = -1e9
+        self._status_subs = [
+            rospy.Subscriber(f"{ns}/status", GoalStatusArray,
+                             lambda msg, ns=ns: self._on_status(ns, msg), queue_size=5)
+            for ns in servers.values()
+        ]
+
+    def _on_status(self, server: str, msg: GoalStatusArray) -> None:
+        statuses = [(s.goal_id.id, s.status) for s in msg.status_list]
+        with self._lock:
+            new = self.external.update(server, statuses, rospy.get_time())
+        for goal_id in new:
+            rospy.loginfo("interaction_manager: %s has a goal of another client (%s): it wins "
+                          "over the manager's goals there", server, goal_id)
+
+    def autonomy(self, now: float, autonomous: bool) -> tuple[dict[str, Any], bool]:
+        """The ``autonomy`` fact, and whether a hold has just ended (see ExternalGoals)."""
+        with self._lock:
+            return self.external.facts(now, autonomous), self.external.hold_ended(now)
+
+    def overridden(self, kind: str) -> str:
+        """Why a goal of the manager on this server gives way ("" when nothing runs there)."""
+        server = self._servers[kind]
+        with self._lock:
+            others = self.external.running(server)
+        if not others:
+            return ""
+        return f"overridden by another client of {server} ({'; '.join(others)})"
 
     # -- BehaviourPort ----------------------------------------------------------------------
     def missing(self, capability: str) -> str:
@@ -134,6 +169,10 @@ class BehaviourController:
             done(ActionOutcome("invalid", str(err)))
             return
         kind = request.kind
+        overridden = self.overridden(kind)
+        if overridden:  # the other client's goal keeps the server: ours is not sent
+            done(ActionOutcome("preempted", overridden))
+            return
 
         def transition(gh: actionlib.ClientGoalHandle) -> None:
             if gh.get_comm_state() != actionlib.CommState.DONE:
@@ -141,7 +180,7 @@ class BehaviourController:
             with self._lock:
                 entry = self._goals.pop(request.request_id, None)
             if entry is not None:
-                entry[2](self._outcome(kind, gh))
+                entry[2](self._outcome(kind, gh, request.request_id))
 
         with self._lock:
             gh = self._clients[kind].send_goal(goal, transition_cb=transition)
@@ -179,12 +218,21 @@ class BehaviourController:
             self.cancel(rid)
 
     # -- internals ----------------------------------------------------------------------------
-    @staticmethod
-    def _outcome(kind: str, gh: actionlib.ClientGoalHandle) -> ActionOutcome:
+    def _preempted_by(self, kind: str, request_id: str) -> str:
+        """Who preempted a goal the manager did not cancel (a cancel drops it from _goals)."""
+        with self._lock:
+            ours = [rid for rid, e in self._goals.items() if e[0] == kind and rid != request_id]
+        if ours and not self.overridden(kind):
+            return f"preempted by the manager's own goal {ours[-1]} on {self._servers[kind]}"
+        return self.overridden(kind) or f"overridden by another client of {self._servers[kind]}"
+
+    def _outcome(self, kind: str, gh: actionlib.ClientGoalHandle, request_id: str
+                 ) -> ActionOutcome:
         status, text = gh.get_goal_status(), gh.get_goal_status_text()
         result = gh.get_result()
         if status in (GoalStatus.PREEMPTED, GoalStatus.RECALLED):
-            return ActionOutcome("preempted", text or "preempted")
+            why = self._preempted_by(kind, request_id)
+            return ActionOutcome("preempted", f"{why}: {text}" if text else why)
         if status == GoalStatus.REJECTED:
             return ActionOutcome("invalid", f"goal rejected: {text}" if text else "goal rejected")
         if result is None:

@@ -25,6 +25,7 @@ from spring_common.ros_tf import lookup_pose2d
 
 from interaction_manager.dialogue import Conversation, DialogueTracker, Utterance
 from interaction_manager.executor import Event
+from interaction_manager.external import ExternalGoals
 from interaction_manager.manager import PlanManager, PlanView, TaskView
 from interaction_manager.petri import PlanError, load_library
 from interaction_manager.ros_behaviours import BehaviourConfig, BehaviourController
@@ -68,8 +69,13 @@ class ManagerConfig:
     map_frame: str = "map"
     base_frame: str = "base_footprint"
     social_stale_s: float = 2.0
+    autonomous: bool = True
+    external_hold_s: float = 30.0
 
     def __post_init__(self) -> None:
+        if not isinstance(self.autonomous, bool):
+            raise ValueError(f"interaction_manager.autonomous: {self.autonomous!r} must be "
+                             "true or false")
         for name in ("rate_hz", "status_period_s", "social_stale_s"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
@@ -183,7 +189,9 @@ class ManagerNode:
                     f"plans: {sorted(self.library)}"
                 )
         self.places = self._places(config.world_file)
-        self.behaviours = BehaviourController(behaviours_config, self.places)
+        self.external = ExternalGoals(rospy.get_name(), config.external_hold_s)
+        self.behaviours = BehaviourController(behaviours_config, self.places, self.external)
+        self._autonomy: dict[str, Any] = {}
         self.manager = PlanManager(self.library, self.behaviours)
         self.manager.update_facts({"places": self.places})
         self._lock = threading.RLock()
@@ -215,9 +223,12 @@ class ManagerNode:
         ]
         with self._lock:
             now = rospy.get_time()
-            for name in config.autostart:
+            for name in config.autostart if config.autonomous else ():
                 self.manager.start(name, now=now)
                 rospy.loginfo("interaction_manager: started %s", name)
+            if not config.autonomous:
+                rospy.loginfo("interaction_manager: autonomous:=false: no plan started; start "
+                              "them with plans.py or the monitor page")
         self._timer = rospy.Timer(rospy.Duration(1.0 / config.rate_hz), self._on_timer)
         rospy.on_shutdown(self.shutdown)
         rospy.loginfo(
@@ -269,6 +280,7 @@ class ManagerNode:
                     self.manager.update_facts(self._social)
                     rospy.logwarn_throttle(10.0, "interaction_manager: social state is stale")
                 self.manager.update_facts({"robot": self._robot()})
+                self._update_autonomy(now)
                 self.behaviours.poll(now)
                 self.manager.step(now)
                 for plan, key, value in self.manager.drain_outputs():
@@ -280,15 +292,26 @@ class ManagerNode:
             if not rospy.is_shutdown():  # publishers close while a last step runs
                 rospy.logerr_throttle(5.0, f"interaction_manager: step failed: {err!r}")
 
+    def _update_autonomy(self, now: float) -> None:
+        """The hold of other clients' goals, for the plans' ``external_hold()``; once it ends,
+        who wants to interact is posted again (their events came while the planner held)."""
+        self._autonomy, ended = self.behaviours.autonomy(now, self.config.autonomous)
+        self.manager.update_facts({"autonomy": self._autonomy})
+        if ended:
+            rospy.loginfo("interaction_manager: the hold of other clients' goals is over")
+            self._post([e for e in diff_events({"people": {}, "groups": {}}, self._social)
+                        if e.name == "wants_to_interact"])
+
     def _robot(self) -> dict[str, float]:
         pose = lookup_pose2d(self._tf, self.config.map_frame, self.config.base_frame)
         return {} if pose is None else dict(zip(("x", "y", "theta"), pose, strict=True))
 
     def _publish(self, now: float) -> None:
         views = self.manager.views()
+        auto = self._autonomy
         key = tuple(
             (v.name, v.state, v.explanation, tuple(t.request_id for t in v.tasks)) for v in views
-        )
+        ) + ((auto.get("held"), tuple(auto.get("external_goals", ()))),)
         if key == self._last_published and now - self._last_status_t < self.config.status_period_s:
             return
         changed = key != self._last_published
@@ -302,11 +325,18 @@ class ManagerNode:
         running = [v for v in views if v.state == "running"]
         focus = [v for v in running if v.name != "warmup"] or running
         summary = "; ".join(f"{v.name}: {v.explanation}" for v in focus) or "no plan running"
+        if auto.get("held"):
+            summary = f"held: {auto['reason']}; {summary}"
+        remaining = float(auto.get("remaining_s", 0.0))
         state = InteractionState(
             summary=summary,
             running_plans=[v.name for v in running],
             tasks=[task_msg(t) for t in self.manager.tasks()],
             last_event=self._last_event,
+            autonomous=self.config.autonomous,
+            external_goals=list(auto.get("external_goals", [])),
+            hold_remaining_s=remaining if remaining >= 0 else float("inf"),
+            hold_reason=str(auto.get("reason", "")),
         )
         state.header.stamp = stamp
         self.state_pub.publish(state)

@@ -425,3 +425,28 @@ def test_join_group_waits_out_a_group_briefly_out_of_sight(library):
         "reached failed: group g1 dissolved (out of sight for 3.0 s)",
     )
     assert "join_group/approach_group" in [r.split("#")[0] for r in w.stub.cancelled]
+
+
+def held(on: bool) -> dict:
+    return {"autonomy": {"autonomous": True, "held": on, "remaining_s": -1.0 if on else 0.0,
+                         "reason": "goals of other clients are running" if on else "",
+                         "external_goals": ["/behaviour/look_at: /look_at_1-1-2.0"] if on else []}}
+
+
+def test_warmup_and_idle_start_nothing_while_other_clients_hold_the_planner(library):
+    """A rosrun goal holds the planner: no new interaction, no idle glance; both resume after."""
+    w = World(library, auto={"say": "succeeded", "look_at": "succeeded", "gesture": "succeeded"})
+    w.m.update_facts(held(True))
+    w.m.start("warmup", now=0.0)
+    w.step(dt=0.5, n=40)  # 20 s: idle would have glanced twice by now
+    assert w.state("idle") == "running" and w.stub.started == []
+    w.people(p7=person(1.2))
+    w.m.post_event(Event("wants_to_interact", {"person": "p7", "reason": "facing"}))
+    w.step()
+    assert w.state("approach_and_greet") == "idle" and w.state("idle") == "running"
+    w.m.update_facts(held(False))  # the hold is over; the node posts wants_to_interact again
+    w.step(dt=0.5, n=20)
+    assert w.stub.kinds()[:1] == ["look_at"]  # idle glances again
+    w.m.post_event(Event("wants_to_interact", {"person": "p7", "reason": "facing"}))
+    w.step()
+    assert w.state("approach_and_greet") == "running"

@@ -1,0 +1,105 @@
+#!/usr/bin/env python3
+"""Records what the full-stack session test checks, as JSON lines, until killed.
+
+    stack_recorder.py OUTFILE
+
+A separate process (the test process's rospy is bound to another master): it waits for the
+behaviour servers and the manager, writes {"ready": t}, then one line per message of
+/head_controller/command (sender and points), /joint_states (head angles), the goals sent to
+/behaviour/{navigate,look_at,gesture} (sender and id), /robot/claims and
+/interaction_manager/interaction_state. Times are rospy wall times (s).
+"""
+
+import json
+import sys
+import threading
+
+import actionlib
+import rospy
+from actionlib_msgs.msg import GoalID
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory
+
+from spring_nvb_msgs.msg import (
+    GestureAction,
+    GestureActionGoal,
+    InteractionState,
+    LookAtAction,
+    LookAtActionGoal,
+    NavigateAction,
+    NavigateActionGoal,
+    PartClaim,
+)
+
+SERVERS = {"navigate": (NavigateAction, NavigateActionGoal),
+           "look_at": (LookAtAction, LookAtActionGoal),
+           "gesture": (GestureAction, GestureActionGoal)}
+HEAD = ("head_1_joint", "head_2_joint")
+
+
+class Recorder:
+    def __init__(self, path: str) -> None:
+        self._out = open(path, "a", buffering=1)  # noqa: SIM115 - open until the process ends
+        self._lock = threading.Lock()
+
+    def write(self, **record) -> None:
+        record.setdefault("t", rospy.get_time())
+        with self._lock:
+            self._out.write(json.dumps(record) + "\n")
+
+
+def sender(msg) -> str:
+    return msg._connection_header.get("callerid", "")
+
+
+def main() -> None:
+    rospy.init_node("stack_recorder", anonymous=True)
+    rec = Recorder(sys.argv[1])
+
+    def on_head(msg: JointTrajectory) -> None:
+        rec.write(topic="head_command", sender=sender(msg), joints=list(msg.joint_names),
+                  points=[[p.time_from_start.to_sec(), list(p.positions)] for p in msg.points])
+
+    def on_joints(msg: JointState) -> None:
+        if all(j in msg.name for j in HEAD):
+            rec.write(topic="joint_states",
+                      head=[msg.position[list(msg.name).index(j)] for j in HEAD])
+
+    def on_goal(server: str, msg) -> None:
+        rec.write(topic="goal", server=server, sender=sender(msg), id=msg.goal_id.id)
+
+    def on_cancel(server: str, msg: GoalID) -> None:
+        rec.write(topic="cancel", server=server, sender=sender(msg), id=msg.id)
+
+    def on_claim(msg: PartClaim) -> None:
+        rec.write(topic="claim", role=msg.role, parts=list(msg.parts), yielded=list(msg.yielded),
+                  activity=msg.activity)
+
+    def on_state(msg: InteractionState) -> None:
+        rec.write(topic="interaction_state", autonomous=msg.autonomous,
+                  running=list(msg.running_plans), hold_remaining_s=msg.hold_remaining_s,
+                  hold_reason=msg.hold_reason, external=list(msg.external_goals),
+                  summary=msg.summary)
+
+    subs = [rospy.Subscriber("/head_controller/command", JointTrajectory, on_head),
+            rospy.Subscriber("/joint_states", JointState, on_joints, queue_size=50),
+            rospy.Subscriber("/robot/claims", PartClaim, on_claim, queue_size=50),
+            rospy.Subscriber("/interaction_manager/interaction_state", InteractionState,
+                             on_state, queue_size=20)]
+    for name, (_, goal_type) in SERVERS.items():
+        server = f"/behaviour/{name}"
+        subs.append(rospy.Subscriber(f"{server}/goal", goal_type,
+                                     lambda m, s=server: on_goal(s, m), queue_size=20))
+        subs.append(rospy.Subscriber(f"{server}/cancel", GoalID,
+                                     lambda m, s=server: on_cancel(s, m), queue_size=20))
+    for name, (action, _) in SERVERS.items():
+        client = actionlib.SimpleActionClient(f"/behaviour/{name}", action)
+        while not client.wait_for_server(rospy.Duration(5.0)) and not rospy.is_shutdown():
+            rec.write(topic="waiting", server=name)
+    rospy.wait_for_service("/interaction_manager/list_plans")
+    rec.write(topic="ready")
+    rospy.spin()
+
+
+if __name__ == "__main__":
+    main()

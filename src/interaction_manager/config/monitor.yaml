@@ -1,7 +1,13 @@
 # The monitoring web application (nodes/monitor.py), loaded as ~ parameters of the monitor node.
 host: 127.0.0.1                  # interface to bind (default 127.0.0.1); 0.0.0.0 exposes it to the network
 port: 8090                       # TCP port (default 8090); 0 picks a free one
-token: ""                        # override token (default "": a random one, logged at start); >= 8 chars
+port_fallback: true              # the port is taken: serve on a free one, printed at start (default true)
+token: ""                        # token for reads and overrides (default "": SPRING_MONITOR_TOKEN, else a
+                                 # random one printed on the node's terminal, never logged); >= 8 chars.
+                                 # A value here is readable by every node: prefer the environment
+allowed_hosts: []                # Host header values accepted besides 127.0.0.1:PORT, localhost:PORT and
+                                 # host:PORT, e.g. [ari-monitor.local:8090] with host 0.0.0.0 (default [])
+max_event_streams: 8             # live event streams (open pages) at once; one more is answered 503 (default 8)
 scene_rate_hz: 10.0              # robot, gaze and people sampling rate (Hz, default 10)
 push_period_s: 0.1               # server-sent events: at most one push per this period (s, default 0.1)
 keepalive_s: 10.0                # server-sent events: keepalive comment period (s, default 10)

@@ -27,10 +27,12 @@ const f2 = (v) => (typeof v === "number" ? v.toFixed(2) : "?");
 const deg = (rad) => Math.round((rad * 180) / Math.PI);
 
 // ---- token ---------------------------------------------------------------------------------
-function token() { return localStorage.getItem(TOKEN_KEY) || ""; }
+// Reads and overrides need the token. It is kept for this tab only (sessionStorage); a link
+// http://HOST:PORT/#token=TOKEN (printed by the monitor at start) hands it over: the page reads
+// the fragment and removes it from the address bar and the history entry.
+function token() { return sessionStorage.getItem(TOKEN_KEY) || ""; }
 function setToken(t) {
-  if (t) localStorage.setItem(TOKEN_KEY, t); else localStorage.removeItem(TOKEN_KEY);
-  $("token-state").textContent = t ? "overrides enabled" : "read-only";
+  if (t) sessionStorage.setItem(TOKEN_KEY, t); else sessionStorage.removeItem(TOKEN_KEY);
 }
 function tokenFromHash() {
   const m = /(?:^#|&)token=([^&]+)/.exec(location.hash);
@@ -39,11 +41,44 @@ function tokenFromHash() {
     history.replaceState(null, "", location.pathname + location.search);
   }
 }
+function showToken(state, message) {
+  // state: "ok" (signed in), "needed" (no token yet), "refused" (the monitor said no)
+  document.body.dataset.token = state;
+  $("token-state").textContent = message;
+  $("token-state").className = state === "ok" ? "ok" : (state === "refused" ? "refused" : "muted");
+  $("token-form").hidden = state === "ok";
+}
 
 // ---- live channel --------------------------------------------------------------------------
-function connect() {
-  if (view.source) view.source.close();
-  const source = new EventSource("/api/events");
+// First a JSON read with the token in its header: a 401 asks for the token (an EventSource
+// cannot tell why it failed); then the stream, with the token in its query (no headers there).
+async function connect() {
+  if (view.source) { view.source.close(); view.source = null; }
+  if (!token()) {
+    setConnected(false, "token needed");
+    showToken("needed", "enter the token (printed on the monitor's terminal at start)");
+    return;
+  }
+  let status = 0;
+  try {
+    // a small section: only the status matters here
+    status = (await fetch("/api/overrides", { headers: { "X-Monitor-Token": token() } })).status;
+  } catch (err) {
+    status = 0;
+  }
+  if (status === 401) {
+    setToken("");
+    setConnected(false, "token needed");
+    showToken("refused", "token refused: enter the one the monitor printed at start");
+    return;
+  }
+  if (status !== 200) {
+    setConnected(false);
+    setTimeout(connect, 2000);
+    return;
+  }
+  showToken("ok", "signed in");
+  const source = new EventSource("/api/events?token=" + encodeURIComponent(token()));
   view.source = source;
   source.addEventListener("snapshot", (ev) => {
     const snap = JSON.parse(ev.data);
@@ -61,20 +96,25 @@ function connect() {
   });
   source.onerror = () => {
     setConnected(false);
-    // EventSource retries by itself while CONNECTING; if it gave up, start a fresh one.
-    if (source.readyState === EventSource.CLOSED) setTimeout(connect, 2000);
+    // EventSource retries by itself while CONNECTING; if it gave up (a 401 after a restart with
+    // another token, a 503 with too many pages open), check the token and start a fresh one.
+    if (source.readyState === EventSource.CLOSED && view.source === source) {
+      view.source = null;
+      setTimeout(connect, 2000);
+    }
   };
 }
-function setConnected(up) {
+function setConnected(up, why = "reconnecting") {
   const b = $("conn");
-  b.textContent = up ? "live" : "reconnecting";
+  b.textContent = up ? "live" : why;
   b.className = "badge " + (up ? "up" : "down");
   document.body.dataset.connected = up ? "true" : "false";
 }
 
 function renderAll(names) {
   const renderers = { map: renderMap, scene: renderScene, planner: renderPlanner,
-                      conversation: renderConversation, overrides: renderOverrides };
+                      conversation: renderConversation, overrides: renderOverrides,
+                      ownership: renderOwnership, autonomy: renderAutonomy };
   for (const n of names) if (renderers[n]) renderers[n](view.sections[n]);
   document.body.dataset.version = String(Date.now());
 }
@@ -284,6 +324,42 @@ function renderAvailable(available) {
   }
 }
 
+// ---- robot: autonomy and part ownership ------------------------------------------------
+function renderAutonomy(a) {
+  const line = $("autonomy");
+  if (!a || !a.known) {
+    line.textContent = "autonomy: unknown (no interaction state yet)";
+    line.dataset.autonomous = "";
+  } else {
+    line.textContent = a.autonomous ? "autonomous: the planner starts interactions itself"
+      : "manual (autonomous:=false): interactions start from plans.py or this page only";
+    line.dataset.autonomous = a.autonomous ? "true" : "false";
+  }
+  const hold = $("hold");
+  hold.dataset.held = a && a.held ? "true" : "false";
+  if (!a || !a.held) {
+    hold.textContent = a && a.known ? "not held" : "";
+  } else {
+    const left = a.hold_remaining_s === null ? "until the goals below end"
+      : `${a.hold_remaining_s} s more`;
+    hold.textContent = `held ${left}: ${a.hold_reason || "no reason given"}`;
+  }
+  const goals = clear($("external-goals"));
+  for (const g of (a && a.external_goals) || []) goals.append(el("li", {}, g));
+}
+
+function renderOwnership(o) {
+  const body = clear($("ownership").tBodies[0]);
+  $("ownership-error").textContent = (o && o.error) || "";
+  for (const p of (o && o.parts) || []) {
+    const tr = el("tr", { "data-part": p.part, "data-role": p.role });
+    for (const v of [p.part, p.role || "free", p.node, p.activity,
+                     (p.waiting || []).join(", ")]) tr.append(el("td", {}, v));
+    if (!p.role) tr.className = "free";
+    body.append(tr);
+  }
+}
+
 // ---- conversation --------------------------------------------------------------------------
 function utteranceItem(time, speaker, text) {
   const li = el("li", { class: "utterance" });
@@ -328,7 +404,7 @@ async function override(action, args) {
   out.textContent = `${action}…`;
   if (!token()) {
     out.className = "outcome refused";
-    out.textContent = "Enter the override token first (the monitor prints it at start).";
+    out.textContent = "Enter the token first (the monitor prints it at start).";
     return;
   }
   try {
@@ -349,12 +425,13 @@ async function override(action, args) {
 
 // ---- start ---------------------------------------------------------------------------------
 window.addEventListener("DOMContentLoaded", () => {
+  localStorage.removeItem(TOKEN_KEY); // kept there by earlier versions: now per tab only
   tokenFromHash();
-  setToken(token());
   $("token-form").addEventListener("submit", (ev) => {
     ev.preventDefault();
     setToken($("token").value.trim());
     $("token").value = "";
+    connect();
   });
   $("start-interaction").addEventListener("click",
     () => override("start_interaction", { person: $("person").value }));

@@ -4,7 +4,9 @@
 The client plays the robot's side with real publishers: a latched /map, TF map -> odom ->
 base_footprint and person_<id> frames, ROS4HRI tracked ids and a voice. It checks the data
 endpoints and the live stream, and that bad input (a malformed map, a non-finite person pose,
-overrides without the token or without a manager) is answered without losing anything.
+overrides without the token or without a manager) is answered without losing anything. Reads
+need the token too, and the token is never logged (/rosout, the log file rosout writes) nor
+left on the parameter server.
 """
 
 from __future__ import annotations
@@ -12,12 +14,14 @@ from __future__ import annotations
 import http.client
 import json
 import math
+import os
 import threading
 import unittest
 import urllib.error
 import urllib.request
 from urllib.parse import urlparse
 
+import rospkg
 import rospy
 import rostest
 import tf2_ros
@@ -28,6 +32,7 @@ from spring_common.testing import wait_for
 from std_msgs.msg import String
 
 from hri_msgs.msg import IdsList, LiveSpeech
+from spring_nvb_msgs.msg import InteractionState, PartClaim
 
 TOKEN = "monitor-test-token"
 
@@ -91,9 +96,12 @@ class TestMonitorNode(unittest.TestCase):
         wait_for(lambda: cls.get("/api/health")[0] == 200, 10.0, "the monitor answering")
 
     @classmethod
-    def get(cls, path: str) -> tuple[int, object]:
+    def get(cls, path: str, token: str | None = TOKEN) -> tuple[int, object]:
+        req = urllib.request.Request(cls.url.rstrip("/") + path)
+        if token:
+            req.add_header("X-Monitor-Token", token)
         try:
-            with urllib.request.urlopen(cls.url.rstrip("/") + path, timeout=5) as r:
+            with urllib.request.urlopen(req, timeout=5) as r:
                 return r.status, json.loads(r.read())
         except urllib.error.HTTPError as e:
             return e.code, json.loads(e.read())
@@ -156,7 +164,7 @@ class TestMonitorNode(unittest.TestCase):
         wait_for(lambda: self.scene()["people"], 10.0, "people in the scene")
         u = urlparse(self.url)
         conn = http.client.HTTPConnection(u.hostname, u.port, timeout=10)
-        conn.request("GET", "/api/events")
+        conn.request("GET", f"/api/events?token={TOKEN}")
         resp = conn.getresponse()
         self.assertEqual(resp.status, 200)
         self.world.move("person_p1", 3.0, -1.0)
@@ -197,6 +205,75 @@ class TestMonitorNode(unittest.TestCase):
         self.assertIn("start_plan is not available", body["message"])
         log = self.get("/api/overrides")[1]
         self.assertEqual([o["status"] for o in log], [503, 400])
+
+    def test_reads_need_the_token_which_is_never_logged(self) -> None:
+        wait_for(lambda: self.scene()["people"], 10.0, "people in the scene")
+        for path in ("/api/state", "/api/scene", "/api/conversation"):
+            self.assertEqual(self.get(path, token=None)[0], 401, path)
+            self.assertEqual(self.get(path, token="not-the-token")[0], 401, path)
+        self.assertFalse(rospy.has_param("/monitor/token"), "the token left on the param server")
+        # what the node logs through rospy (hence /rosout) is in its log file too: the start
+        # line is there, the token is not
+        run_dir = os.path.join(rospkg.get_log_dir(), rospy.get_param("/run_id"))
+
+        def node_log() -> str:
+            names = [n for n in os.listdir(run_dir) if n.startswith("monitor-")]
+            names = [n for n in names if n.endswith(".log") and "stdout" not in n]
+            return "".join(open(os.path.join(run_dir, n)).read() for n in names)
+
+        wait_for(lambda: "monitor: http://" in node_log(), 10.0, f"the URL logged in {run_dir}")
+        self.assertNotIn(TOKEN, node_log(), f"the token logged through rospy ({run_dir})")
+
+    def test_ownership_table_follows_the_claims(self) -> None:
+        parts = wait_for(
+            lambda: self.get("/api/ownership")[1]["parts"], 10.0, "the ownership table"
+        )
+        self.assertEqual(
+            [p["part"] for p in parts], ["head", "eyes", "arm_left", "arm_right", "base"]
+        )
+        self.assertEqual({p["role"] for p in parts}, {""}, "nobody claims a part yet")
+        pub = rospy.Publisher("/robot/claims", PartClaim, queue_size=5, latch=True)
+        claim = PartClaim(role="gaze_manager", node="/gaze_manager", parts=["head", "eyes"])
+        claim.activity = "looking at p1"
+
+        def head() -> dict:
+            claim.header.stamp = rospy.Time.now()
+            pub.publish(claim)  # renewed as its node would, so that it does not expire
+            return self.get("/api/ownership")[1]["parts"][0]
+
+        owner = wait_for(lambda: head()["role"] == "gaze_manager" and head(), 10.0, "head owned")
+        self.assertEqual((owner["node"], owner["activity"]), ("/gaze_manager", "looking at p1"))
+        claim.parts = []
+        wait_for(lambda: head()["role"] == "", 10.0, "the head free once the claim ends")
+        pub.unregister()
+
+    def test_autonomy_and_hold_from_the_interaction_state(self) -> None:
+        self.assertEqual(self.get("/api/autonomy", token=None)[0], 401)
+        pub = rospy.Publisher(
+            "/interaction_manager/interaction_state", InteractionState, queue_size=5
+        )
+        msg = InteractionState(
+            summary="held: a client's goal runs; no plan running",
+            autonomous=False,
+            external_goals=["/behaviour/look_at: g7"],
+            hold_remaining_s=math.inf,
+            hold_reason="a client's goal runs",
+        )
+
+        def autonomy() -> dict:
+            pub.publish(msg)
+            return self.get("/api/autonomy")[1]
+
+        a = wait_for(lambda: (a := autonomy())["known"] and a, 10.0, "the autonomy section")
+        self.assertEqual(
+            (a["autonomous"], a["held"], a["hold_remaining_s"], a["external_goals"]),
+            (False, True, None, ["/behaviour/look_at: g7"]),
+        )
+        self.assertEqual(a["hold_reason"], "a client's goal runs")
+        msg.autonomous, msg.hold_remaining_s, msg.hold_reason = True, 0.0, ""
+        msg.external_goals = []
+        wait_for(lambda: not (a := autonomy())["held"] and a["autonomous"], 10.0, "no hold")
+        pub.unregister()
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@ import http.client
 import json
 import math
 import re
+import socket
 import threading
 import urllib.error
 import urllib.request
@@ -21,10 +22,17 @@ from interaction_manager.monitor.planner import (
     parse_argument_spec,
     planner_view,
 )
-from interaction_manager.monitor.server import MonitorServer, token_ok
+from interaction_manager.monitor.server import MonitorServer, allowed_hosts, token_ok
 from interaction_manager.monitor.state import MonitorState
-from interaction_manager.monitor.views import map_view, scene_view
+from interaction_manager.monitor.views import (
+    autonomy_view,
+    map_view,
+    ownership_view,
+    scene_view,
+)
+from spring_common.ownership import Claim, ClaimTable, Owner, OwnershipConfig
 from spring_common.people import Engagement, Posture, TrackedPerson
+from spring_common.testing import wait_for
 
 WEB = Path(__file__).resolve().parents[2] / "web"
 TOKEN = "secret-token-123"
@@ -71,6 +79,9 @@ def test_config_defaults_bind_loopback() -> None:
         ({"token": "short"}, r"token='short'.*at least 8"),
         ({"scene_rate_hz": 0}, r"scene_rate_hz=0"),
         ({"max_explanations": 0}, r"max_explanations=0"),
+        ({"max_event_streams": 0}, r"max_event_streams=0.*integer >= 1"),
+        ({"port_fallback": "yes"}, r"port_fallback='yes'"),
+        ({"allowed_hosts": ["evil.example/x"]}, r"allowed_hosts=.*host names"),
         ({"prot": 1}, r"unknown parameters \['prot'\]"),
     ],
 )
@@ -276,9 +287,19 @@ def served():
         server.stop()
 
 
-def get(server: MonitorServer, path: str) -> tuple[int, dict, bytes]:
+def get(
+    server: MonitorServer,
+    path: str,
+    token: str | None = TOKEN,
+    host: str | None = None,
+) -> tuple[int, dict, bytes]:
+    req = urllib.request.Request(server.url.rstrip("/") + path)
+    if token is not None:
+        req.add_header("X-Monitor-Token", token)
+    if host is not None:
+        req.add_header("Host", host)
     try:
-        with urllib.request.urlopen(server.url.rstrip("/") + path, timeout=5) as r:
+        with urllib.request.urlopen(req, timeout=5) as r:
             return r.status, dict(r.headers), r.read()
     except urllib.error.HTTPError as e:
         return e.code, dict(e.headers), e.read()
@@ -353,8 +374,147 @@ def test_server_bad_overrides(served) -> None:
 def test_token_header_forms() -> None:
     assert token_ok(TOKEN, {"Authorization": f"Bearer {TOKEN}"})
     assert token_ok(TOKEN, {"X-Monitor-Token": TOKEN})
+    assert token_ok(TOKEN, {}, query_token=TOKEN)
     assert not token_ok("", {"X-Monitor-Token": ""})
     assert not token_ok(TOKEN, {"X-Monitor-Token": TOKEN + "x"})
+    assert not token_ok(TOKEN, {"X-Monitor-Token": "wrong-token"}, query_token=TOKEN)
+
+
+@pytest.mark.parametrize("path", ["/api/state", "/api/scene", "/api/conversation", "/api/events"])
+@pytest.mark.parametrize("token", [None, "", "wrong-token-456"])
+def test_server_reads_need_the_token(served, path: str, token: str | None) -> None:
+    """People's positions and utterances are not for anyone who can reach the port."""
+    server, _, _ = served
+    status, _, body = get(server, path, token=token)
+    assert status == 401, f"{path} without the token: {status}"
+    assert b"p1" not in body and "token" in json.loads(body)["message"]
+
+
+def test_server_page_and_health_need_no_token(served) -> None:
+    server, _, _ = served
+    assert get(server, "/", token=None)[0] == 200  # the page asks for the token itself
+    assert get(server, "/static/monitor.js", token=None)[0] == 200
+    status, _, body = get(server, "/api/health", token=None)
+    assert status == 200 and set(json.loads(body)) == {"ok", "server_id", "version"}
+
+
+def test_server_token_in_the_query_is_for_the_event_stream_only(served) -> None:
+    server, _, _ = served
+    assert get(server, f"/api/state?token={TOKEN}", token=None)[0] == 401
+    conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=5)
+    conn.request("GET", "/api/events?token=wrong-token-456")
+    assert conn.getresponse().status == 401
+    conn.close()
+
+
+@pytest.mark.parametrize(
+    ("host", "status"),
+    [
+        ("127.0.0.1:{port}", 200),
+        ("localhost:{port}", 200),
+        ("LOCALHOST:{port}", 200),
+        ("evil.example:{port}", 403),  # a rebound DNS name of another site
+        ("127.0.0.1:1", 403),
+        ("localhost", 403),
+        ("", 403),
+    ],
+)
+def test_server_checks_the_host_header(served, host: str, status: int) -> None:
+    server, _, _ = served
+    host = host.format(port=server.port)
+    for path in ("/", "/api/state", "/api/health"):
+        got, _, body = get(server, path, host=host)
+        assert got == status, f"GET {path} with Host {host!r}: {got} {body[:80]!r}"
+    if status == 403:
+        assert b"p1" not in body and "allowed_hosts" in json.loads(body)["message"]
+        code, body = post_host(server, host)
+        assert code == 403 and "Host" in body["message"]
+
+
+def post_host(server: MonitorServer, host: str) -> tuple[int, dict]:
+    conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=5)
+    conn.putrequest("POST", "/api/override/stop_plan", skip_host=True)
+    body = json.dumps({"plan": "idle"}).encode()
+    for k, v in {"Host": host, "X-Monitor-Token": TOKEN, "Content-Length": str(len(body))}.items():
+        if v:
+            conn.putheader(k, v)
+    conn.endheaders(body)
+    resp = conn.getresponse()
+    out = resp.status, json.loads(resp.read())
+    conn.close()
+    return out
+
+
+def test_allowed_hosts_of_a_bound_address() -> None:
+    assert allowed_hosts("127.0.0.1", 8090) == {"127.0.0.1:8090", "localhost:8090"}
+    assert "10.0.0.5:8090" in allowed_hosts("10.0.0.5", 8090)
+    assert "0.0.0.0:8090" not in allowed_hosts("0.0.0.0", 8090)
+    extra = allowed_hosts("0.0.0.0", 8090, ("ari.local", "Proxy.lan:80"))
+    assert {"ari.local:8090", "proxy.lan:80"} <= extra
+
+
+class Stream:
+    """One client of /api/events; ``close()`` closes its socket (the response holds it too)."""
+
+    def __init__(self, server: MonitorServer) -> None:
+        self.conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=5)
+        self.conn.request("GET", f"/api/events?token={TOKEN}")
+        self.resp = self.conn.getresponse()
+        self.status = self.resp.status
+        if self.status == 200:
+            assert read_event(self.resp)[0] == "snapshot"
+
+    def close(self) -> None:
+        self.resp.close()
+        self.conn.close()
+
+
+def test_server_caps_the_event_streams() -> None:
+    state, ov, _ = make_overrides()
+    cfg = MonitorConfig(port=0, token=TOKEN, keepalive_s=0.2, max_event_streams=2)
+    server = MonitorServer(cfg, state, ov, WEB).start()
+    try:
+        first, second = Stream(server), Stream(server)
+        assert [first.status, second.status] == [200, 200]
+        third = Stream(server)
+        assert third.status == 503, "a third stream beyond max_event_streams=2"
+        assert "max_event_streams" in json.loads(third.resp.read())["message"]
+        third.close()
+        assert server.event_streams == 2
+        first.close()  # the server notices at its next write (keepalive every 0.2 s)
+        wait_for(lambda: server.event_streams == 1, 5.0, "the closed stream counted out")
+        again = Stream(server)
+        assert again.status == 200, "a stream once one was closed"
+        again.close()
+        second.close()
+    finally:
+        server.stop()
+
+
+def test_server_binds_a_free_port_when_its_port_is_taken() -> None:
+    state, ov, _ = make_overrides()
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        server = MonitorServer(MonitorConfig(port=port, token=TOKEN), state, ov, WEB).start()
+        try:
+            assert server.port_was_taken and server.port not in (0, port)
+            assert server.url == f"http://127.0.0.1:{server.port}/"
+            assert server.login_url == f"{server.url}#token={TOKEN}"
+            assert get(server, "/api/health")[0] == 200  # the Host check knows the new port
+            assert get(server, "/api/state")[0] == 200
+        finally:
+            server.stop()
+        with pytest.raises(OSError):
+            MonitorServer(
+                MonitorConfig(port=port, token=TOKEN, port_fallback=False), state, ov, WEB
+            )
+
+
+def test_server_on_its_own_port_did_not_fall_back(served) -> None:
+    server, _, _ = served
+    assert not server.port_was_taken
 
 
 def read_event(resp: http.client.HTTPResponse) -> tuple[str, dict]:
@@ -376,7 +536,7 @@ def read_event(resp: http.client.HTTPResponse) -> tuple[str, dict]:
 def test_server_sent_events_push_changes(served) -> None:
     server, state, _ = served
     conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=5)
-    conn.request("GET", "/api/events")
+    conn.request("GET", f"/api/events?token={TOKEN}")
     resp = conn.getresponse()
     assert resp.status == 200 and resp.headers["Content-Type"].startswith("text/event-stream")
     event, snap = read_event(resp)
@@ -391,7 +551,7 @@ def test_server_sent_events_push_changes(served) -> None:
 def test_server_stop_ends_streams_and_frees_port(served) -> None:
     server, _, _ = served
     conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=5)
-    conn.request("GET", "/api/events")
+    conn.request("GET", f"/api/events?token={TOKEN}")
     resp = conn.getresponse()
     assert read_event(resp)[0] == "snapshot"
     server.stop()
@@ -510,3 +670,59 @@ def test_start_plan_with_unknown_arguments_spec_is_passed_on() -> None:
     state.set("planner", planner)
     out = ov.execute("start_plan", {"plan": "guide", "args": {"place": "desk"}})
     assert out["ok"] and calls == [("start_plan", {"plan": "guide", "args": {"place": "desk"}})]
+
+
+# ---- ownership and autonomy ----------------------------------------------------------------
+def test_ownership_view_from_a_claim_table() -> None:
+    table = ClaimTable(
+        OwnershipConfig.from_params(
+            {"parts": {"head": ["gesture", "gaze_manager"], "arm_left": ["gesture"]}}
+        )
+    )
+    table.update(Claim("gaze_manager", "/gaze_manager", ("head",), activity="idle gaze"))
+    view = ownership_view(table.owners(), table.claims.values())
+    assert view["parts"] == [
+        {
+            "part": "head",
+            "role": "gaze_manager",
+            "node": "/gaze_manager",
+            "activity": "idle gaze",
+            "waiting": [],
+        },
+        {"part": "arm_left", "role": "", "node": "", "activity": "", "waiting": []},
+    ]
+    table.update(Claim("gaze_manager", "/gaze_manager", (), ("head",)))
+    table.update(Claim("gesture", "/gesture_server", ("head", "arm_left"), activity="nod"))
+    head = ownership_view(table.owners(), table.claims.values())["parts"][0]
+    assert (head["role"], head["activity"], head["waiting"]) == ("gesture", "nod", ["gaze_manager"])
+    assert json.loads(json.dumps(view)) == view and view["error"] == ""
+
+
+def test_ownership_view_without_a_table_says_why() -> None:
+    view = ownership_view([], [], "/robot/ownership/parts is missing")
+    assert view == {"parts": [], "claims": [], "error": "/robot/ownership/parts is missing"}
+    assert ownership_view([Owner("base")])["parts"][0]["role"] == ""
+
+
+@pytest.mark.parametrize(
+    ("remaining", "reason", "shown", "held"),
+    [
+        (0.0, "", 0.0, False),
+        (2.2, "p1 was just greeted", 3.0, True),
+        (math.inf, "an external goal runs", None, True),  # until the goals end
+        (math.nan, "", 0.0, False),
+        (-1.0, "", 0.0, False),
+        (0.0, "an external goal runs", 0.0, True),
+    ],
+)
+def test_autonomy_view(remaining: float, reason: str, shown, held: bool) -> None:
+    view = autonomy_view(False, ["/behaviour/look_at: g7"], remaining, reason)
+    assert (view["hold_remaining_s"], view["held"]) == (shown, held)
+    assert view["autonomous"] is False and view["external_goals"] == ["/behaviour/look_at: g7"]
+    json.dumps(view, allow_nan=False)  # the page's JSON.parse takes no Infinity or NaN
+
+
+def test_state_has_ownership_and_autonomy_sections() -> None:
+    sections = MonitorState().snapshot()["sections"]
+    assert sections["autonomy"]["known"] is False
+    assert sections["ownership"]["parts"] == []

@@ -19,7 +19,10 @@ class MonitorConfig:
 
     host: str = "127.0.0.1"  # interface to bind; 0.0.0.0 for all (explicit choice)
     port: int = 8090  # TCP port; 0 picks a free one (tests)
-    token: str = ""  # override token; empty: a random one is made and logged at start
+    port_fallback: bool = True  # the port is taken: bind a free one instead (its URL is shown)
+    token: str = ""  # read and override token; empty: SPRING_MONITOR_TOKEN or a random one
+    allowed_hosts: tuple[str, ...] = ()  # more Host header values accepted ("name[:port]")
+    max_event_streams: int = 8  # event streams (open pages) served at once; more get 503
     scene_rate_hz: float = 10.0  # how often robot, gaze and people are sampled
     push_period_s: float = 0.1  # SSE: changes are batched at most this long
     keepalive_s: float = 10.0  # SSE: a comment line this often keeps proxies and clients awake
@@ -49,6 +52,19 @@ class MonitorConfig:
                 ) from None
         if not isinstance(self.port, int) or not 0 <= self.port <= 65535:
             raise bad("port", "must be an integer in [0, 65535]")
+        if not isinstance(self.port_fallback, bool):
+            raise bad("port_fallback", "must be true or false")
+        if not isinstance(self.allowed_hosts, tuple) or not all(
+            isinstance(h, str) and h and not any(c.isspace() or c in "/@" for c in h)
+            for h in self.allowed_hosts
+        ):
+            raise bad("allowed_hosts", "must be a list of host names, each 'name' or 'name:port'")
+        if (
+            not isinstance(self.max_event_streams, int)
+            or isinstance(self.max_event_streams, bool)
+            or self.max_event_streams < 1
+        ):
+            raise bad("max_event_streams", "must be an integer >= 1")
         if not isinstance(self.token, str) or (self.token and len(self.token) < 8):
             raise bad("token", "must be empty (a random one) or a string of at least 8 characters")
         for name in (
@@ -92,4 +108,6 @@ class MonitorConfig:
             raise ValueError(f"monitor: unknown parameters {unknown}; known: {sorted(known)}")
         if "port" in params and isinstance(params["port"], float) and params["port"].is_integer():
             params["port"] = int(params["port"])
+        if isinstance(params.get("allowed_hosts"), list):
+            params["allowed_hosts"] = tuple(params["allowed_hosts"])
         return cls(**params)

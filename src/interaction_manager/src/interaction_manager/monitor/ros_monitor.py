@@ -9,10 +9,17 @@ Inputs (all optional: what is absent is shown as absent, never invented):
     /humans/voices/<id>/speech of tracked people        -> "conversation" heard
     /interaction_manager/plans (PlanStatusArray)       -> "planner" available, running, marking
     /interaction_manager/list_plans (service)          -> "planner" each plan's arguments
-    /interaction_manager/interaction_state             -> "planner" explanations, newest first
+    /interaction_manager/interaction_state             -> "planner" explanations, newest first;
+                                                           "autonomy" autonomous, hold, goals
+    /robot/claims (ClaimsListener, /robot/ownership)   -> "ownership" who commands each part
     /interaction_manager/social_state                  -> "scene" people: wants to interact, why
     /dialogue/state (DialogueState)                    -> "conversation" conversations
     /interaction_manager/robot_speech (RobotSpeech)    -> "conversation" robot utterances
+The token (reads and overrides): ``config.token``, else the environment's
+SPRING_MONITOR_TOKEN (monitor.launch passes its ``token`` argument that way, so that it is not on
+the parameter server for every node to read), else a random one. It is never logged through
+rospy (that goes to /rosout): the executable prints it on its own terminal.
+
 Overrides call /interaction_manager/start_plan and stop_plan; "start interaction" starts
 ``interaction_plan`` with ``person_argument``=<person>, "start conversation" starts
 ``conversation_plan`` likewise (config/monitor.yaml).
@@ -23,6 +30,7 @@ The robot's radius comes from the robot description (/robot_description), when i
 from __future__ import annotations
 
 import math
+import os
 import secrets
 import threading
 import time
@@ -35,6 +43,7 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid
 from nav_msgs.msg import Path as PathMsg
 from spring_common.robot_model import RobotModel
+from spring_common.ros_ownership import ClaimsListener
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_frames
 from spring_common.ros_tf import TF_ERRORS, yaw_of
@@ -49,7 +58,13 @@ from interaction_manager.monitor.planner import (
 )
 from interaction_manager.monitor.server import MonitorServer
 from interaction_manager.monitor.state import MonitorState
-from interaction_manager.monitor.views import map_view, push_newest, scene_view
+from interaction_manager.monitor.views import (
+    autonomy_view,
+    map_view,
+    ownership_view,
+    push_newest,
+    scene_view,
+)
 from interaction_manager.petri import load_library
 from spring_nvb_msgs.msg import (
     DialogueState,
@@ -96,7 +111,8 @@ class MonitorNode:
 
     def __init__(self, config: MonitorConfig) -> None:
         if not config.token:
-            config = MonitorConfig(**{**config.__dict__, "token": secrets.token_urlsafe(12)})
+            token = os.environ.get("SPRING_MONITOR_TOKEN", "") or secrets.token_urlsafe(12)
+            config = MonitorConfig(**{**config.__dict__, "token": token})
         self.config = config
         self.frames = load_frames()
         self.state = MonitorState()
@@ -131,6 +147,13 @@ class MonitorNode:
         self._tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.people = PeopleListener(self.tf_buffer, reference_frame=self.frames.map)
         self.people.on_speech(self._on_heard)
+        self.claims: ClaimsListener | None = None
+        try:
+            self.claims = ClaimsListener(on_change=self._publish_ownership)
+        except (ValueError, TypeError) as err:  # /robot/ownership missing or malformed
+            rospy.logwarn(f"monitor: no part ownership table: {err}")
+            self.state.set("ownership", ownership_view([], [], str(err)))
+        self._publish_ownership()
         self._subs = [
             rospy.Subscriber("/map", OccupancyGrid, self._on_map, queue_size=1),
             rospy.Subscriber(config.nav_goal_topic, PoseStamped, self._on_goal, queue_size=1),
@@ -222,7 +245,20 @@ class MonitorNode:
             self._statuses_at = time.monotonic()
         self._publish_planner()
 
+    def _publish_ownership(self) -> None:
+        """On every claim change (a ROS thread) and each scene tick (a claim expires)."""
+        claims = getattr(self, "claims", None)  # a latched claim can come before it is set
+        if claims is None:
+            return
+        self.state.set("ownership", ownership_view(claims.owners(), claims.claims()))
+
     def _on_interaction_state(self, msg: InteractionState) -> None:
+        self.state.set(
+            "autonomy",
+            autonomy_view(
+                msg.autonomous, list(msg.external_goals), msg.hold_remaining_s, msg.hold_reason
+            ),
+        )
         with self._lock:
             changed = self._explanations.add(
                 time.time(), msg.summary, [_task_dict(t) for t in msg.tasks]
@@ -380,4 +416,5 @@ class MonitorNode:
             ),
         )
         self._publish_planner()  # "connected" goes false when the manager stops publishing
+        self._publish_ownership()  # a claim its node no longer renews expires
         self._refresh_specs()

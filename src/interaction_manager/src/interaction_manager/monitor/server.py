@@ -1,21 +1,31 @@
-"""The monitor's HTTP server: the page, JSON endpoints, server-sent events, token-checked overrides.
+"""The monitor's HTTP server: the page, token-checked JSON endpoints, server-sent events and
+overrides.
 
 Python's own ``http.server`` (one thread per connection) is enough for a handful of viewers and
 needs no dependency; the live channel is server-sent events (the browser's ``EventSource``
 reconnects by itself, every ``retry`` ms, after the stack restarts).
 
-Endpoints:
+Endpoints (every one but the page, its files and /api/health needs the token):
     GET  /                       the page (web/index.html); /static/<file> its script and style
     GET  /api/state              {"version", "server_id", "sections": {map, scene, planner,
-                                 conversation, overrides}}
+                                 conversation, overrides, ownership, autonomy}}
     GET  /api/<section>          one section
-    GET  /api/health             {"ok": true, "server_id", "version"}
+    GET  /api/health             {"ok": true, "server_id", "version"} (no token: a liveness probe)
     GET  /api/events             text/event-stream: "snapshot" (the whole state) at connection,
-                                 then "update" {"version", "server_id", "sections": changed only}
-    POST /api/override/<name>    JSON body; header "X-Monitor-Token: TOKEN" (or "Authorization:
-                                 Bearer TOKEN"); answers the outcome {"ok", "message", ...}
-                                 with 200, or 400/404/409 (refused, nothing changed), 401 (no or
-                                 wrong token), 502 (the manager failed), 503 (no manager)
+                                 then "update" {"version", "server_id", "sections": changed only};
+                                 at most ``max_event_streams`` at once (503 beyond)
+    POST /api/override/<name>    JSON body; answers the outcome {"ok", "message", ...}
+                                 with 200, or 400/404/409 (refused, nothing changed), 502 (the
+                                 manager failed), 503 (no manager)
+
+The token: header ``X-Monitor-Token: TOKEN`` (or ``Authorization: Bearer TOKEN``) on every
+request; ``GET /api/events?token=TOKEN`` as well, because a browser's EventSource cannot send
+headers (the query string is never logged here, and ``Referrer-Policy: no-referrer`` keeps it
+from other sites). A missing or wrong token is answered 401 and nothing is read or changed.
+
+Every request's ``Host`` header must name this server, ``127.0.0.1:PORT``, ``localhost:PORT``,
+the bound ``host:PORT`` or one of ``allowed_hosts``; any other is answered 403 (a page of
+another site that rebinds its DNS name to 127.0.0.1 cannot read or drive the monitor).
 
 Every answer carries a Content-Security-Policy that allows scripts from this server only, so a
 string from a message can never run as code even if it reached the page as markup.
@@ -23,6 +33,7 @@ string from a message can never run as code even if it reached the page as marku
 
 from __future__ import annotations
 
+import errno
 import hmac
 import json
 import mimetypes
@@ -32,6 +43,7 @@ from collections.abc import Callable
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from typing import Any
+from urllib.parse import parse_qs
 
 from interaction_manager.monitor.config import MonitorConfig
 from interaction_manager.monitor.overrides import Overrides
@@ -47,13 +59,50 @@ _SECURITY_HEADERS = {
 }
 
 
-def token_ok(expected: str, headers: Any) -> bool:
-    """True when the request carries ``expected`` (constant-time comparison)."""
+def token_ok(expected: str, headers: Any, query_token: str = "") -> bool:
+    """True when the request carries ``expected`` (constant-time comparison): header
+    ``X-Monitor-Token``, ``Authorization: Bearer``, or else ``query_token`` (``?token=``)."""
     given = headers.get("X-Monitor-Token", "")
     auth = headers.get("Authorization", "")
     if not given and auth.startswith("Bearer "):
         given = auth[len("Bearer ") :]
+    if not given:
+        given = query_token
     return bool(expected) and hmac.compare_digest(given.strip().encode(), expected.encode())
+
+
+def allowed_hosts(host: str, port: int, extra: tuple[str, ...] = ()) -> frozenset[str]:
+    """The ``Host`` header values this server answers (lower case): loopback names and the
+    bound address with the port, and ``extra`` as given (``name`` or ``name:port``)."""
+    names = {"127.0.0.1", "localhost", host}
+    if ":" in host:  # an IPv6 address is written in brackets in a Host header
+        names.add(f"[{host}]")
+    out = {f"{n}:{port}" for n in names if n not in ("0.0.0.0", "::")}
+    for e in extra:
+        out.add(e.lower() if ":" in e else f"{e.lower()}:{port}")
+    return frozenset(out)
+
+
+def bind_http(
+    host: str, port: int, handler: type[BaseHTTPRequestHandler], fallback: bool
+) -> tuple[ThreadingHTTPServer, bool]:
+    """An HTTP server bound to ``host:port``; when that port is taken and ``fallback`` is set,
+    bound to a free port instead. Returns (server, True if it fell back).
+
+    Raises OSError when binding fails otherwise (or the port is taken and ``fallback`` is off).
+
+    Example:
+        >>> httpd, moved = bind_http("127.0.0.1", 0, BaseHTTPRequestHandler, fallback=True)
+        >>> httpd.server_address[1] > 0, moved
+        (True, False)
+        >>> httpd.server_close()
+    """
+    try:
+        return ThreadingHTTPServer((host, port), handler), False
+    except OSError as err:
+        if not (fallback and port != 0 and err.errno == errno.EADDRINUSE):
+            raise
+    return ThreadingHTTPServer((host, 0), handler), True
 
 
 class MonitorServer:
@@ -85,18 +134,40 @@ class MonitorServer:
             raise ValueError(f"MonitorServer: no index.html in {self.web_root}")
         self.log = log or (lambda _line: None)
         self._stopping = threading.Event()
-        self._httpd = ThreadingHTTPServer((config.host, config.port), self._handler_class())
+        self._httpd, self.port_was_taken = bind_http(
+            config.host, config.port, self._handler_class(), config.port_fallback
+        )
         self._httpd.daemon_threads = True
         self._thread: threading.Thread | None = None
+        self._hosts = allowed_hosts(config.host, self.port, config.allowed_hosts)
+        self._streams = 0
+        self._streams_lock = threading.Lock()
 
     @property
     def port(self) -> int:
+        """The bound port: ``config.port``, or a free one (port 0, or ``port_was_taken``)."""
         return self._httpd.server_address[1]
 
     @property
     def url(self) -> str:
+        """The page's address, without the token."""
         host = self.config.host if self.config.host not in ("0.0.0.0", "::") else "127.0.0.1"
+        if ":" in host:
+            host = f"[{host}]"
         return f"http://{host}:{self.port}/"
+
+    @property
+    def login_url(self) -> str:
+        """The page's address with the token in its fragment (the page reads it, stores it for
+        the tab and removes it from the address bar; a fragment is never sent to a server).
+        For the terminal only: never log it where other nodes read (/rosout)."""
+        return f"{self.url}#token={self.config.token}"
+
+    @property
+    def event_streams(self) -> int:
+        """How many event streams are open now."""
+        with self._streams_lock:
+            return self._streams
 
     def start(self) -> MonitorServer:
         self._thread = threading.Thread(
@@ -129,10 +200,12 @@ class MonitorServer:
                 pass
 
             def do_GET(self) -> None:  # noqa: N802 - http.server's naming
-                server._get(self)
+                if server._host_ok(self):
+                    server._get(self)
 
             def do_POST(self) -> None:  # noqa: N802
-                server._post(self)
+                if server._host_ok(self):
+                    server._post(self)
 
         return Handler
 
@@ -151,22 +224,54 @@ class MonitorServer:
     def _error(self, h: BaseHTTPRequestHandler, status: int, message: str) -> None:
         self._json(h, status, {"ok": False, "status": status, "message": message})
 
+    def _host_ok(self, h: BaseHTTPRequestHandler) -> bool:
+        """Answers 403 (and False) unless the Host header names this server."""
+        host = (h.headers.get("Host") or "").strip().lower()
+        if host in self._hosts:
+            return True
+        h.close_connection = True
+        self._error(
+            h,
+            403,
+            f"Host {host!r} is not this monitor's address; open "
+            f"http://127.0.0.1:{self.port}/ (or add the name to the allowed_hosts parameter)",
+        )
+        return False
+
+    def _authorised(self, h: BaseHTTPRequestHandler, query: str = "") -> bool:
+        """Answers 401 (and False) unless the request carries the token."""
+        from_query = parse_qs(query).get("token", [""])[0] if query else ""
+        if token_ok(self.config.token, h.headers, from_query):
+            return True
+        self._error(
+            h,
+            401,
+            "the monitor needs its token (printed on the terminal of the monitor's launch, "
+            "or set by SPRING_MONITOR_TOKEN / monitor.launch token:=...)",
+        )
+        return False
+
     def _get(self, h: BaseHTTPRequestHandler) -> None:
-        path = h.path.split("?", 1)[0].split("#", 1)[0]
+        path, _, query = h.path.split("#", 1)[0].partition("?")
         if path in ("/", "/index.html"):
             return self._static(h, "index.html")
         if path.startswith("/static/"):
             return self._static(h, path[len("/static/") :])
-        if path == "/api/events":
-            return self._events(h)
-        if path == "/api/state":
-            return self._json(h, 200, self.state.snapshot())
         if path == "/api/health":
             return self._json(
                 h,
                 200,
                 {"ok": True, "server_id": self.state.server_id, "version": self.state.version},
             )
+        # the query's token is for EventSource only: JSON reads send the header
+        if path.startswith("/api/") and not self._authorised(
+            h, query if path == "/api/events" else ""
+        ):
+            return None
+        if path == "/api/events":
+            return self._events(h)
+        if path == "/api/state":
+            return self._json(h, 200, self.state.snapshot())
         if path.startswith("/api/") and path[5:] in SECTIONS:
             return self._json(h, 200, self.state.get(path[5:]))
         self._error(h, 404, f"no such page or endpoint: {path}")
@@ -192,13 +297,8 @@ class MonitorServer:
             h.close_connection = True
             return self._error(h, 413 if length > _MAX_BODY else 400, "bad Content-Length")
         body = h.rfile.read(length)
-        if not token_ok(self.config.token, h.headers):
-            return self._error(
-                h,
-                401,
-                "overrides need the token (printed by the monitor at "
-                "start, or set by its ~token parameter)",
-            )
+        if not self._authorised(h):
+            return None
         try:
             args = json.loads(body.decode("utf-8")) if body.strip() else {}
         except (UnicodeDecodeError, json.JSONDecodeError) as err:
@@ -212,7 +312,27 @@ class MonitorServer:
         self._json(h, outcome["status"], outcome)
 
     def _events(self, h: BaseHTTPRequestHandler) -> None:
-        """Server-sent events until the client leaves or the server stops."""
+        """Server-sent events until the client leaves or the server stops; 503 when
+        ``max_event_streams`` are open already."""
+        with self._streams_lock:
+            full = self._streams >= self.config.max_event_streams
+            if not full:
+                self._streams += 1
+        if full:
+            h.close_connection = True
+            return self._error(
+                h,
+                503,
+                f"{self.config.max_event_streams} event streams are open already "
+                "(max_event_streams); close a monitor tab",
+            )
+        try:
+            self._stream(h)
+        finally:
+            with self._streams_lock:
+                self._streams -= 1
+
+    def _stream(self, h: BaseHTTPRequestHandler) -> None:
         h.send_response(200)
         h.send_header("Content-Type", "text/event-stream; charset=utf-8")
         for k, v in _SECURITY_HEADERS.items():

@@ -38,6 +38,17 @@ SECTIONS: dict[str, Any] = {
     "planner": {"available": [], "running": [], "explanations": [], "connected": False},
     "conversation": {"conversations": [], "robot_utterances": [], "heard": [], "connected": False},
     "overrides": [],  # newest first: {"id", "time", "action", "args", "ok", "message"}
+    # who commands each part (views.ownership_view); error: why there is no table
+    "ownership": {"parts": [], "claims": [], "error": "no claims listener yet"},
+    # the planner's autonomy and hold (views.autonomy_view); known: an InteractionState arrived
+    "autonomy": {
+        "known": False,
+        "autonomous": None,
+        "external_goals": [],
+        "hold_remaining_s": 0.0,
+        "hold_reason": "",
+        "held": False,
+    },
 }
 
 

@@ -138,3 +138,75 @@ def scene_view(
 def push_newest(items: list[dict[str, Any]], item: dict[str, Any], keep: int) -> list[dict]:
     """``item`` prepended to ``items`` (newest first), at most ``keep`` kept."""
     return [item, *items][:keep]
+
+
+def ownership_view(
+    owners: Iterable[Any], claims: Iterable[Any] = (), error: str = ""
+) -> dict[str, Any]:
+    """Who commands each part of the robot: ``owners`` are ``spring_common.ownership.Owner``
+    (part, role, node, activity, waiting), ``claims`` the raw ``Claim`` of every role (role,
+    node, parts, yielded, activity); ``error`` says why there is no table (e.g. /robot/ownership
+    not loaded). A free part has role "".
+
+    Example:
+        >>> from spring_common.ownership import Owner
+        >>> ownership_view([Owner("head", "gaze_manager", "/gaze_manager")])["parts"][0]["role"]
+        'gaze_manager'
+    """
+    return {
+        "parts": [
+            {
+                "part": o.part,
+                "role": o.role,
+                "node": o.node,
+                "activity": o.activity,
+                "waiting": list(o.waiting),
+            }
+            for o in owners
+        ],
+        "claims": [
+            {
+                "role": c.role,
+                "node": c.node,
+                "parts": list(c.parts),
+                "yielded": list(c.yielded),
+                "activity": c.activity,
+            }
+            for c in claims
+        ],
+        "error": error,
+    }
+
+
+def autonomy_view(
+    autonomous: bool,
+    external_goals: Iterable[str] = (),
+    hold_remaining_s: float = 0.0,
+    hold_reason: str = "",
+) -> dict[str, Any]:
+    """Whether the planner starts interactions itself, and why it holds off now.
+
+    ``hold_remaining_s``: how long the hold lasts (s, rounded up to whole seconds so that a
+    countdown pushes once a second); infinite (held until the external goals end) is sent as
+    ``None``, a non-positive or NaN value as 0 (not held by time). ``held`` is true while a
+    reason or a remaining time is given.
+
+    Example:
+        >>> autonomy_view(True, ["/behaviour/look_at: g1"], 2.2, "a client's goal runs")["held"]
+        True
+    """
+    remaining: float | None
+    if isinstance(hold_remaining_s, int | float) and math.isinf(hold_remaining_s):
+        remaining = None if hold_remaining_s > 0 else 0.0
+    elif _finite(hold_remaining_s) and hold_remaining_s > 0:
+        remaining = float(math.ceil(hold_remaining_s))
+    else:
+        remaining = 0.0
+    return {
+        "known": True,
+        "autonomous": bool(autonomous),
+        "external_goals": list(external_goals),
+        "hold_remaining_s": remaining,
+        "hold_reason": hold_reason,
+        "held": bool(hold_reason) or remaining is None or remaining > 0,
+    }

@@ -4,7 +4,13 @@ controllers:                          # controller name -> prefix of its joints 
   arm_left_controller: arm_left_
   arm_right_controller: arm_right_
   head_controller: head_
+controller_parts:                     # controller -> the part of /robot/ownership it moves (claimed on /robot/claims
+  arm_left_controller: arm_left       # while a motion moves one of its joints); one entry per controller
+  arm_right_controller: arm_right
+  head_controller: head
 busy_policy: preempt                  # a goal while another plays: preempt (default) it, or reject (CONTROLLER_BUSY)
+idle_motions: "alive_*"               # idle motions (fnmatch pattern on the name): one playing or waiting gives way at
+                                      # once to a requested (non-idle) gesture, under either busy_policy; default "alive_*"
 rest_motion: rest                     # motion played on cancel to bring the arms back; default rest
 approach_speed_radps: 0.5             # speed of the approach from the current state to a first point at t=0 (rad/s); default 0.5 (play_motion's)
 approach_min_s: 0.5                   # shortest approach (s); default 0.5
@@ -13,9 +19,12 @@ path_tolerance_rad: 0.6               # abort with GOAL_NOT_REACHED if a joint i
 goal_time_tolerance_s: 1.5            # time after the trajectory's end to reach the goal (s); default 1.5
 joint_state_timeout_s: 0.5            # a joint not on /joint_states for longer is stale: the goal aborts (s); default 0.5
 rate_hz: 20.0                         # tracking and feedback rate (Hz); default 20
-tf_timeout_s: 0.5                     # wait for a target's transform (s); default 0.5
-person_frame_prefix: person_          # TF frame of a ROS4HRI person: <prefix><id>; default person_
-person_target_height_m: 1.2           # height above the floor aimed at for a person (m); default 1.2
+tf_timeout_s: 0.5                     # wait for a target's transform, or for a person to be fresh (s); default 0.5
+person_stale_s: 1.0                   # a person whose person_<id> frame is older is stale: INVALID_GOAL (s); default 1.0
+face_height:                          # a person is aimed at their face: this height above their ground position (m)
+  standing_m: 1.6                     # default 1.6 (as the LookAt server's face_height)
+  sitting_m: 1.2                      # default 1.2
+  other_m: 1.4                        # crouching, unknown posture; default 1.4
 pointing:                             # pointing motions -> the link that points (the line from the shoulder to it)
   point_right: hand_right_link
   point_left: hand_left_link

@@ -2,7 +2,10 @@
 """The gesture action server (/behaviour/gesture) and its play_motion alias (/play_motion)."""
 
 import rospy
+import tf2_ros
 from gesture_generation.ros_server import GestureServer
+from spring_common.ros_ownership import PartClaims
+from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_frames, load_robot_model
 
 from gesture_generation.config import GestureConfig
@@ -11,7 +14,16 @@ from gesture_generation.config import GestureConfig
 def main() -> None:
     rospy.init_node("gesture_server")
     config = GestureConfig.from_params(rospy.get_param("~", {}))
-    server = GestureServer(config, load_robot_model(), load_frames())
+    frames = load_frames()
+    tf_buffer = tf2_ros.Buffer()
+    tf2_ros.TransformListener(tf_buffer)
+    people = PeopleListener(
+        tf_buffer,
+        reference_frame=rospy.get_param("/humans/reference_frame", frames.map),
+        stale_after_s=config.person_stale_s,
+    )
+    claims = PartClaims("gesture")  # /robot/ownership (spring_bringup robot.launch)
+    server = GestureServer(config, load_robot_model(), frames, claims, people, tf_buffer)
     server.check_library()
     server.start()
     rospy.loginfo("gesture: /behaviour/gesture and /play_motion ready")

@@ -8,8 +8,10 @@ from dataclasses import dataclass, field, fields
 from typing import Any
 
 from gesture_generation.planning import TrackingTolerances
+from gesture_generation.targets import FaceHeights
 
 BUSY_POLICIES = ("preempt", "reject")
+PARTS = ("head", "eyes", "arm_left", "arm_right")  # of spring_common.ownership.PARTS
 
 
 @dataclass(frozen=True)
@@ -24,7 +26,15 @@ class GestureConfig:
             "head_controller": "head_",
         }
     )
+    controller_parts: Mapping[str, str] = field(
+        default_factory=lambda: {
+            "arm_left_controller": "arm_left",
+            "arm_right_controller": "arm_right",
+            "head_controller": "head",
+        }
+    )
     busy_policy: str = "preempt"
+    idle_motions: str = "alive_*"
     rest_motion: str = "rest"
     approach_speed_radps: float = 0.5
     approach_min_s: float = 0.5
@@ -34,8 +44,10 @@ class GestureConfig:
     joint_state_timeout_s: float = 0.5
     rate_hz: float = 20.0
     tf_timeout_s: float = 0.5
-    person_frame_prefix: str = "person_"
-    person_target_height_m: float = 1.2
+    person_stale_s: float = 1.0
+    face_height: Mapping[str, float] = field(
+        default_factory=lambda: {"standing_m": 1.6, "sitting_m": 1.2, "other_m": 1.4}
+    )
     pointing: Mapping[str, str] = field(
         default_factory=lambda: {
             "point_right": "hand_right_link",
@@ -58,6 +70,7 @@ class GestureConfig:
             "joint_state_timeout_s",
             "rate_hz",
             "tf_timeout_s",
+            "person_stale_s",
             "point_hold_s",
             "point_speed_radps",
         )
@@ -65,11 +78,11 @@ class GestureConfig:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"parameter {name}={value!r}: must be a finite number > 0")
-        for name in ("approach_min_s", "path_tolerance_rad", "person_target_height_m"):
+        for name in ("approach_min_s", "path_tolerance_rad"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"parameter {name}={value!r}: must be a finite number >= 0")
-        for name in ("controllers", "pointing"):
+        for name in ("controllers", "controller_parts", "pointing"):
             value = getattr(self, name)
             if (
                 not isinstance(value, Mapping)
@@ -79,11 +92,34 @@ class GestureConfig:
                 )
             ):
                 raise ValueError(f"parameter {name}={value!r}: must map names to non-empty strings")
-        for name in ("motions_param", "rest_motion", "person_frame_prefix", "look_at_topic"):
+        for name in ("motions_param", "rest_motion", "idle_motions", "look_at_topic"):
             if not isinstance(getattr(self, name), str) or not getattr(self, name):
                 raise ValueError(
                     f"parameter {name}={getattr(self, name)!r}: must be a non-empty string"
                 )
+        if set(self.controller_parts) != set(self.controllers):
+            raise ValueError(
+                f"parameter controller_parts={dict(self.controller_parts)!r}: must name the part "
+                f"of every controller, exactly {sorted(self.controllers)}"
+            )
+        bad = sorted(p for p in self.controller_parts.values() if p not in PARTS)
+        if bad:
+            raise ValueError(
+                f"parameter controller_parts: unknown parts {bad}; parts: {', '.join(PARTS)}"
+            )
+        if not isinstance(self.face_height, Mapping) or set(self.face_height) != {
+            "standing_m",
+            "sitting_m",
+            "other_m",
+        }:
+            raise ValueError(
+                f"parameter face_height={self.face_height!r}: must set exactly standing_m, "
+                "sitting_m and other_m (m)"
+            )
+        try:
+            self.face_heights  # noqa: B018 - validates the values
+        except (TypeError, ValueError) as err:
+            raise ValueError(f"parameter face_height: {err}") from None
 
     @classmethod
     def from_params(cls, params: Mapping[str, Any]) -> GestureConfig:
@@ -93,6 +129,10 @@ class GestureConfig:
         if unknown:
             raise ValueError(f"unknown parameters {unknown}; known: {sorted(known)}")
         return cls(**{k: (dict(v) if isinstance(v, Mapping) else v) for k, v in params.items()})
+
+    @property
+    def face_heights(self) -> FaceHeights:
+        return FaceHeights(**{k: float(v) for k, v in self.face_height.items()})
 
     @property
     def tolerances(self) -> TrackingTolerances:

@@ -132,3 +132,25 @@ def pointing_motion(
         positions=np.vstack([aim, aim, end]),
         meta=base.meta,
     )
+
+
+def aimed_motion(
+    motion: Motion,
+    model: RobotModel,
+    base: str,
+    eyes: str,
+    hand: str,
+    target: np.ndarray,
+    hold_s: float,
+    speed_radps: float,
+) -> tuple[Motion, Aim, Aim]:
+    """A pointing motion with its held pose aimed at ``target`` (in ``base``, m): the arm (the
+    line from the shoulder to ``hand``) and the head (the x axis of ``eyes``); with the head's and
+    the arm's aims (their ``error_rad``). The result is not validated here."""
+    held = dict(
+        zip(motion.joints, motion.positions[max(len(motion.times) - 2, 0)].tolist(), strict=True)
+    )
+    head = aim_chain(model, base, eyes, target, "x_axis", seed=held)
+    arm = aim_chain(model, base, hand, target, "from_root_joint", seed=held)
+    aimed = pointing_motion(motion, {**arm.positions, **head.positions}, model, hold_s, speed_radps)
+    return aimed, head, arm

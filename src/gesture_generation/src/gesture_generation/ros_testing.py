@@ -3,17 +3,25 @@
 ``Recorder`` keeps every ``/joint_states`` sample and every controller command with its receive
 time, so that a test can check that the joints followed the commanded trajectory (as the
 controller plays it: linear interpolation from the state at the command's start).
+``ClaimsRecorder`` keeps every ``/robot/claims`` message; ``StandIn`` claims parts as another
+role would (the gaze manager, say); ``rosrun`` is ``rostest.rosrun`` with skipped tests written
+as skipped in the XML (rosunit writes them as passed).
 """
 
 from __future__ import annotations
 
 import threading
+import unittest
+import xml.etree.ElementTree as ET
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import rospy
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
+
+from spring_nvb_msgs.msg import PartClaim
 
 CONTROLLERS = ("arm_left_controller", "arm_right_controller", "head_controller")
 
@@ -88,3 +96,98 @@ class Recorder:
                         if error > worst:
                             worst, where = error, f"{joint} at {t - cmd.received_s:.2f} s"
         return worst, where
+
+
+class ClaimsRecorder:
+    """Every /robot/claims message with its receive time; ``on_claim`` callbacks see each one."""
+
+    def __init__(self, topic: str = "/robot/claims") -> None:
+        self._lock = threading.Lock()
+        self.claims: list[tuple[float, PartClaim]] = []
+        self.callbacks: list[Callable[[PartClaim], None]] = []
+        self._sub = rospy.Subscriber(topic, PartClaim, self._on_claim, queue_size=50)
+
+    def _on_claim(self, msg: PartClaim) -> None:
+        with self._lock:
+            self.claims.append((rospy.get_time(), msg))
+            callbacks = list(self.callbacks)
+        for cb in callbacks:
+            cb(msg)
+
+    def of(self, role: str, since_s: float = 0.0) -> list[tuple[float, PartClaim]]:
+        with self._lock:
+            return [(t, m) for t, m in self.claims if m.role == role and t >= since_s]
+
+    def first_holding(self, role: str, part: str, since_s: float) -> tuple[float, PartClaim] | None:
+        return next(((t, m) for t, m in self.of(role, since_s) if part in m.parts), None)
+
+    def latest(self, role: str) -> PartClaim | None:
+        claims = self.of(role)
+        return claims[-1][1] if claims else None
+
+
+class StandIn:
+    """Claims parts on /robot/claims as ``role`` would, renewed every 0.5 s while it holds some."""
+
+    def __init__(self, role: str, topic: str = "/robot/claims") -> None:
+        self.role = role
+        self._pub = rospy.Publisher(topic, PartClaim, queue_size=10, latch=True)
+        self._msg = PartClaim(role=role, node=rospy.get_name(), activity="stand-in")
+        self._timer = rospy.Timer(rospy.Duration(0.5), self._renew)
+
+    def connections(self) -> int:
+        return self._pub.get_num_connections()
+
+    def claim(self, parts: Sequence[str], yielded: Sequence[str] = ()) -> float:
+        """Publish the claim now; returns the time it was published."""
+        self._msg = PartClaim(
+            role=self.role,
+            node=rospy.get_name(),
+            parts=list(parts),
+            yielded=list(yielded),
+            activity="stand-in",
+        )
+        self._msg.header.stamp = rospy.Time.now()
+        self._pub.publish(self._msg)
+        return rospy.get_time()
+
+    def _renew(self, _event: object) -> None:
+        if self._msg.parts and not rospy.is_shutdown():
+            self._pub.publish(self._msg)
+
+    def close(self) -> None:
+        self._timer.shutdown()
+        self.claim(())
+
+
+def rosrun(package: str, test_name: str, test_class: type[unittest.TestCase]) -> None:
+    """``rostest.rosrun``, with each skipped test written as ``<skipped message=...>``."""
+    import rostest
+    from rosunit import xmlrunner
+
+    result_class, info_class = xmlrunner._XMLTestResult, xmlrunner._TestInfo
+
+    def add_skip(self, test, reason) -> None:
+        unittest.TestResult.addSkip(self, test, reason)
+        self._skip_reason = reason
+
+    stop_test = result_class.stopTest
+
+    def stop(self, test) -> None:
+        stop_test(self, test)
+        reason = getattr(self, "_skip_reason", None)
+        if reason is not None and self._tests:
+            self._tests[-1]._skipped = reason
+        self._skip_reason = None
+
+    to_xml = info_class.xml
+
+    def info_xml(self):
+        testcase = to_xml(self)
+        reason = getattr(self, "_skipped", None)
+        if reason is not None:
+            ET.SubElement(testcase, "skipped", message=str(reason)).text = str(reason)
+        return testcase
+
+    result_class.addSkip, result_class.stopTest, info_class.xml = add_skip, stop, info_xml
+    rostest.rosrun(package, test_name, test_class)

@@ -4,15 +4,20 @@
 The file loads under /play_motion/motions and its motions play through the /play_motion alias
 (the way ARI's own tools call them) with /joint_states following the trajectory; a goal while one
 plays is CONTROLLER_BUSY (busy_policy: reject) and leaves the playing one alone.
+The file is read from $SPRING_EXTERNAL_DATA/pal_ari/ (default: shared/data beside the checkout);
+where it is absent every test is skipped, naming the path.
 """
 
+import os
 import unittest
+from pathlib import Path
 
 import actionlib
+import rospkg
 import rospy
-import rostest
+import yaml
 from actionlib_msgs.msg import GoalStatus
-from gesture_generation.ros_testing import Recorder
+from gesture_generation.ros_testing import Recorder, rosrun
 from spring_common.testing import wait_for
 
 from spring_nvb_msgs.msg import (
@@ -31,16 +36,36 @@ TRACKING_TOLERANCE_RAD = 0.1
 SAMPLE = ("start_ari", "nod", "head_up_down", "alive_2", "alive_7", "shake_left", "bow")
 
 
+def pal_motions_path() -> Path:
+    """$SPRING_EXTERNAL_DATA/pal_ari/ari_v2_motions.yaml; default data: shared/data beside the
+    checkout (the workspace root is two folders above the package)."""
+    workspace = Path(rospkg.RosPack().get_path("gesture_generation")).resolve().parents[1]
+    data = os.environ.get("SPRING_EXTERNAL_DATA") or workspace.parent / "shared" / "data"
+    return Path(data) / "pal_ari" / "ari_v2_motions.yaml"
+
+
+PAL_MOTIONS = pal_motions_path()
+
+
 class PalMotionsTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
         rospy.init_node("gesture_pal_rostest")
+        if not PAL_MOTIONS.is_file():
+            return  # each test skips (setUp), naming the path
+        doc = yaml.safe_load(PAL_MOTIONS.read_text())
+        rospy.delete_param("/play_motion/motions")  # the package's library, loaded by the launch
+        rospy.set_param("/play_motion/motions", doc["play_motion"]["motions"])
         cls.rec = Recorder()
         cls.alias = actionlib.SimpleActionClient("/play_motion", PlayMotionAction)
         assert cls.alias.wait_for_server(rospy.Duration(60.0)), "no /play_motion"
         cls.gesture = actionlib.SimpleActionClient("/behaviour/gesture", GestureAction)
         assert cls.gesture.wait_for_server(rospy.Duration(10.0)), "no /behaviour/gesture"
         wait_for(lambda: cls.rec.position("head_1_joint") is not None, 20.0, "joint_states")
+
+    def setUp(self) -> None:
+        if not PAL_MOTIONS.is_file():
+            self.skipTest(f"PAL's ARI v2 motions not found: {PAL_MOTIONS} (SPRING_EXTERNAL_DATA)")
 
     def test_the_whole_file_is_on_the_parameter_server(self) -> None:
         motions = rospy.get_param("/play_motion/motions")
@@ -93,4 +118,4 @@ class PalMotionsTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("gesture_generation", "gesture_pal_motions", PalMotionsTest)
+    rosrun("gesture_generation", "gesture_pal_motions", PalMotionsTest)

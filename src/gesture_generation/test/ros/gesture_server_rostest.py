@@ -3,7 +3,9 @@
 
 Every gesture of the library plays and /joint_states follows its trajectory; bad goals get a
 readable result and the server keeps going; preemption, cancel (back to rest), timeout,
-pointing at a person, goals not reached, motions added at run time, the /play_motion alias.
+pointing at a person, goals not reached, motions added at run time, the /play_motion alias;
+the parts a gesture claims on /robot/claims, and its wait for a lower role (a stand-in gaze
+manager) to yield the head; malformed goals are INVALID_GOAL.
 """
 
 import math
@@ -11,11 +13,11 @@ import unittest
 
 import actionlib
 import rospy
-import rostest
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PointStamped
-from gesture_generation.ros_testing import Recorder
+from gesture_generation.ros_testing import ClaimsRecorder, Recorder, StandIn, rosrun
+from rosgraph_msgs.msg import Log
 from spring_common.robot_model import RobotModel
 from spring_common.testing import wait_for
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -45,8 +47,16 @@ class GestureServerTest(unittest.TestCase):
         cls.tf = tf2_ros.Buffer()
         cls.tf_listener = tf2_ros.TransformListener(cls.tf)
         cls.looks = []
+        cls.claims = ClaimsRecorder()
+        cls.warnings = []
+        cls.rosout = rospy.Subscriber("/rosout", Log, cls._on_log)
         cls.look_sub = rospy.Subscriber("/robot_face/look_at", PointStamped, cls.looks.append)
         wait_for(lambda: cls.rec.position("head_1_joint") is not None, 20.0, "joint_states")
+
+    @classmethod
+    def _on_log(cls, msg: Log) -> None:
+        if msg.level >= Log.WARN and msg.name == "/gesture_server":
+            cls.warnings.append((rospy.get_time(), msg.msg))
 
     def play(self, name: str, timeout_s: float = 60.0, **fields) -> tuple[int, GestureResult]:
         self.client.send_goal(GestureGoal(name=name, **fields))
@@ -101,16 +111,22 @@ class GestureServerTest(unittest.TestCase):
         _, result = self.play(
             "point_left", target_type=GestureGoal.TARGET_PERSON, target_id="nobody"
         )
-        self.assertEqual(result.error_code, GestureResult.OTHER_ERROR)
-        self.assertIn("unknown target person 'nobody'", result.message)
+        self.assertEqual(result.error_code, GestureResult.INVALID_GOAL, result.message)
+        self.assertIn(
+            "unknown person id 'nobody': not tracked; tracked persons: ['p1']", result.message
+        )
         nan = PointStamped()
         nan.header.frame_id = "base_footprint"
         nan.point.x = float("nan")
         _, result = self.play("point_right", target_type=GestureGoal.TARGET_POINT, point=nan)
-        self.assertEqual(result.error_code, GestureResult.OTHER_ERROR)
+        self.assertEqual(result.error_code, GestureResult.INVALID_GOAL, result.message)
         self.assertIn("not finite", result.message)
         _, result = self.play("point_right", target_type=7)
+        self.assertEqual(result.error_code, GestureResult.INVALID_GOAL, result.message)
         self.assertIn("target_type 7 is not one of", result.message)
+        _, result = self.play("point_right", target_type=GestureGoal.TARGET_PERSON, target_id="a/b")
+        self.assertEqual(result.error_code, GestureResult.INVALID_GOAL, result.message)
+        self.assertIn("invalid person id 'a/b'", result.message)
         state, result = self.play("nod")
         self.assertEqual(result.error_code, GestureResult.SUCCEEDED, result.message)
 
@@ -144,6 +160,84 @@ class GestureServerTest(unittest.TestCase):
         )
         state, result = self.play("test_tilt")
         self.assertEqual(result.error_code, GestureResult.SUCCEEDED, result.message)
+
+    def test_nan_or_negative_timeout_is_invalid_goal(self) -> None:
+        for timeout in (float("nan"), -1.0):
+            since = self.rec.mark()
+            state, result = self.play("nod", timeout=timeout)
+            self.assertEqual(state, GoalStatus.ABORTED)
+            self.assertEqual(result.error_code, GestureResult.INVALID_GOAL, result.message)
+            self.assertIn("must be a finite number >= 0 (0 = no timeout)", result.message)
+            self.assertEqual(self.rec.commands_since(since), [], "nothing may move")
+
+    # --- part ownership -----------------------------------------------------------------------
+
+    def test_a_head_gesture_claims_the_head_while_it_plays_and_releases_it(self) -> None:
+        since = self.rec.mark()
+        self.client.send_goal(GestureGoal(name="nod"))
+        claimed_s, claim = wait_for(
+            lambda: self.claims.first_holding("gesture", "head", since), 10.0, "claim of head"
+        )
+        self.assertEqual(claim.activity, "gesture 'nod'")
+        self.assertEqual(list(claim.parts), ["head"])
+        self.assertEqual(self.client.get_state(), GoalStatus.ACTIVE, "claimed during the motion")
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(20.0)))
+        self.assertEqual(self.client.get_result().error_code, GestureResult.SUCCEEDED)
+        wait_for(lambda: list(self.claims.latest("gesture").parts) == [], 5.0, "claim released")
+        head = [c for c in self.rec.commands_since(since) if "head_1_joint" in c.msg.joint_names]
+        self.assertTrue(head and head[0].received_s >= claimed_s, "head moved before the claim")
+        # an arms-only gesture claims only its arm and leaves the gaze alone
+        since = self.rec.mark()
+        state, result = self.play("wave")
+        self.assertEqual(result.error_code, GestureResult.SUCCEEDED, result.message)
+        held = {p for _, m in self.claims.of("gesture", since) for p in m.parts}
+        self.assertEqual(held, {"arm_right"})
+
+    def _stand_in_gaze_manager(self) -> StandIn:
+        gaze = StandIn("gaze_manager")
+        self.addCleanup(gaze.close)
+        # the gesture server and this test's recorder subscribe to /robot/claims
+        wait_for(lambda: gaze.connections() >= 2, 10.0, "/robot/claims subscribers")
+        since = gaze.claim(["head", "eyes"])
+        wait_for(lambda: self.claims.first_holding("gaze_manager", "head", since), 5.0, "stand-in")
+        return gaze
+
+    def test_the_gesture_waits_for_the_gaze_manager_to_yield_the_head(self) -> None:
+        gaze = self._stand_in_gaze_manager()
+        yielded = []
+
+        def on_claim(msg) -> None:  # the stand-in yields 0.4 s after the gesture claims the head
+            if msg.role == "gesture" and "head" in msg.parts and not yielded:
+                yielded.append(None)
+                rospy.Timer(
+                    rospy.Duration(0.4),
+                    lambda _: yielded.append(gaze.claim([], ["head", "eyes"])),
+                    oneshot=True,
+                )
+
+        self.claims.callbacks.append(on_claim)
+        self.addCleanup(self.claims.callbacks.remove, on_claim)
+        since = self.rec.mark()
+        state, result = self.play("nod")
+        self.assertEqual(result.error_code, GestureResult.SUCCEEDED, result.message)
+        self.assertEqual(len(yielded), 2, "the stand-in yielded")
+        head = [c for c in self.rec.commands_since(since) if "head_1_joint" in c.msg.joint_names]
+        self.assertGreaterEqual(head[0].received_s, yielded[1], "the head moved before the yield")
+        late = [m for t, m in self.warnings if t >= since and "did not yield" in m]
+        self.assertEqual(late, [], "the yield came in time")
+        gaze.claim(["head", "eyes"])  # takes the head back once the gesture has released it
+
+    def test_a_gaze_manager_that_does_not_yield_is_named_and_the_gesture_plays(self) -> None:
+        self._stand_in_gaze_manager()
+        since = self.rec.mark()
+        state, result = self.play("nod")
+        self.assertEqual(result.error_code, GestureResult.SUCCEEDED, result.message)
+        warning = wait_for(
+            lambda: [m for t, m in self.warnings if t >= since and "did not yield" in m],
+            5.0,
+            "a warning naming the role",
+        )
+        self.assertIn("'nod': gaze_manager did not yield head", warning[0])
 
     # --- preemption, cancel, timeout, goal not reached -------------------------------------
 
@@ -268,4 +362,4 @@ class GestureServerTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("gesture_generation", "gesture_server", GestureServerTest)
+    rosrun("gesture_generation", "gesture_server", GestureServerTest)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -25,9 +26,19 @@ REQUIRED = [
     "rest",
 ]
 WORKSPACE = Path(__file__).resolve().parents[4]
-# PAL's own ARI v2 motions: shared test data next to the workspace (never copied in).
-PAL_MOTIONS = WORKSPACE.parent / "shared" / "data" / "pal_ari" / "ari_v2_motions.yaml"
+# PAL's own ARI v2 motions: external test data, never copied in. SPRING_EXTERNAL_DATA names its
+# folder; by default the folder shared/data beside the checkout.
+EXTERNAL_DATA = Path(os.environ.get("SPRING_EXTERNAL_DATA") or WORKSPACE.parent / "shared" / "data")
+PAL_MOTIONS = EXTERNAL_DATA / "pal_ari" / "ari_v2_motions.yaml"
 LIBRARY_MOTIONS = load_motions_file(LIBRARY_PATH)
+
+
+@pytest.fixture
+def pal_motions() -> Path:
+    """PAL's motions file; the test is skipped, naming the path, where it is absent."""
+    if not PAL_MOTIONS.is_file():
+        pytest.skip(f"PAL's ARI v2 motions not found: {PAL_MOTIONS} (SPRING_EXTERNAL_DATA)")
+    return PAL_MOTIONS
 
 
 def test_library_has_every_gesture_of_the_issue() -> None:
@@ -65,8 +76,8 @@ def test_pointing_motions_turn_the_head_toward_their_side() -> None:
     assert all(j.startswith("arm_left") or j.startswith("head") for j in left.joints)
 
 
-def test_pal_ari_v2_motions_load_as_they_are_and_validate(model) -> None:
-    motions = load_motions_file(PAL_MOTIONS)
+def test_pal_ari_v2_motions_load_as_they_are_and_validate(model, pal_motions) -> None:
+    motions = load_motions_file(pal_motions)
     for name in (
         "bow",
         "wave",
@@ -87,9 +98,9 @@ def test_pal_ari_v2_motions_load_as_they_are_and_validate(model) -> None:
     assert motions["head_down"].joints == ("head_2_joint", "head_1_joint")
 
 
-def test_pal_motions_plan_from_rest(model) -> None:
+def test_pal_motions_plan_from_rest(model, pal_motions) -> None:
     rest = {j: model.joint(j).clamp(0.0) for j in model.movable_joints}
-    for name, motion in load_motions_file(PAL_MOTIONS).items():
+    for name, motion in load_motions_file(pal_motions).items():
         plan = plan_motion(motion, rest, model)
         assert plan.duration_s >= motion.duration_s, name
         np.testing.assert_allclose(plan.goal, motion.positions[-1])

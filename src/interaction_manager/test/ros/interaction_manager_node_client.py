@@ -27,6 +27,7 @@ from spring_nvb_msgs.msg import (
     LookAtAction,
     LookAtResult,
     NavigateAction,
+    NavigateGoal,
     NavigateResult,
     PersonState,
     RobotSpeech,
@@ -390,6 +391,41 @@ class TestInteractionManagerNode(unittest.TestCase):
         self.assertEqual((goal.mode, round(goal.pose.x, 2), round(goal.pose.y, 2)), (3, 2.5, 2.9))
         self.assertTrue(self.stop("warmup").success)
         self.scene.remove("p5")
+
+    def test_15_another_clients_goal_wins_and_holds_the_planner(self):
+        """This node is another client, though its name starts like the manager's."""
+        self.ensure_servers()
+        nav = self.servers["navigate"]
+        client = actionlib.SimpleActionClient("/behaviour/navigate", NavigateAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(10.0)))
+        nav.hold = True
+        try:
+            self.scene.place("p7", 1.2, 0.0)
+            self.person_seen("p7")
+            self.assertTrue(self.start("approach_and_greet", ["target=p7"]).success)
+            wait_for(lambda: self.plan("approach_and_greet").tasks, 10.0, "the approach running")
+            client.send_goal(NavigateGoal(target_type=NavigateGoal.TARGET_POSE))
+            p = self.wait_state("approach_and_greet", "failed", 10.0)
+            self.assertIn("overridden by another client of /behaviour/navigate", p.message)
+            state = wait_for(lambda: self.state.last.external_goals and self.state.last, 5.0,
+                             "the other client's goal in the interaction state")
+            self.assertIn(f"{rospy.get_name()}-", state.external_goals[0])
+            self.assertTrue(state.autonomous)
+            self.assertEqual(state.hold_remaining_s, math.inf)
+            self.assertTrue(state.summary.startswith("held: goals of other clients"), state.summary)
+            executed = len(nav.goals)  # a goal of the manager now is not sent at all
+            self.assertTrue(self.start("approach_and_greet", ["target=p7"]).success)
+            p = self.wait_state("approach_and_greet", "failed", 10.0)
+            self.assertIn("overridden by another client of /behaviour/navigate", p.message)
+            self.assertEqual(len(nav.goals), executed)
+        finally:
+            nav.hold = False
+        self.assertTrue(client.wait_for_result(rospy.Duration(10.0)))
+        hold = rospy.get_param(f"{NS}/external_hold_s")
+        wait_for(lambda: 0.0 < self.state.last.hold_remaining_s <= hold, 5.0,
+                 "the hold after the goal ended")
+        wait_for(lambda: self.state.last.hold_remaining_s == 0.0
+                 and not self.state.last.hold_reason, hold + 5.0, "the end of the hold")
 
 
 if __name__ == "__main__":

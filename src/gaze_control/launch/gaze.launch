@@ -1,7 +1,8 @@
 <!-- Gaze: the /behaviour/look_at action server and the eyes-then-head gaze manager.
      Needs /robot_description, /robot/frames, /joint_states, TF and ROS4HRI people (fake ARI or robot).
-     One controller owns /head_controller/command at a time: the manager yields while a LookAt goal
-     runs (latched /gaze_control/look_at_active). -->
+     Who commands the head and eyes is part ownership (/robot/ownership, robot.launch): each node
+     claims them on the latched /robot/claims; gesture > look_at (while a goal runs) > gaze_manager,
+     and a node yields at once to a higher claim and takes the part back when it ends. -->
 <launch>
   <arg name="look_at_config" default="$(find gaze_control)/config/look_at.yaml"/>
   <arg name="gaze_manager_config" default="$(find gaze_control)/config/gaze_manager.yaml"/>

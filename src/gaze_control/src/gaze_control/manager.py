@@ -11,8 +11,9 @@ is the angle between the eyes' centre direction (the gaze link's x axis) and tha
 - offset > ``eye_range_rad``: beyond what the eyes should hold; the head turns at once.
 
 The head stops following once it points at the gaze target within ``recenter_tolerance_rad``
-(or holds the limit nearest to it). While ``head_free`` is False (a LookAt goal owns the head) the
-manager sends nothing and forgets its timers.
+(or holds the limit nearest to it). While ``head_free`` is False (a role of higher priority, a
+LookAt goal or a gesture, holds the head: see /robot/ownership) the manager sends nothing and
+forgets its timers.
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ class ManagerState(enum.Enum):
     IDLE = "idle"  # eyes centred enough, or nothing to look at
     WAITING = "waiting"  # eyes off-centre, head follows after the delay
     FOLLOWING = "following"  # head turning toward the gaze target
-    YIELDED = "yielded"  # a LookAt goal owns the head
+    YIELDED = "yielded"  # a higher role (LookAt goal, gesture) holds the head
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,5 @@
-"""ROS plumbing shared by the two gaze nodes: joint states of the head, head commands."""
+"""ROS plumbing shared by the two gaze nodes: joint states of the head, head commands, and
+their claim on the head and eyes (part ownership, /robot/claims)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import threading
 
 import rospy
 from sensor_msgs.msg import JointState
+from spring_common.ros_ownership import PartClaims
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from gaze_control.control import HeadCommand
@@ -14,8 +16,7 @@ from gaze_control.geometry import HeadAngles, HeadKinematics
 
 HEAD_COMMAND_TOPIC = "/head_controller/command"
 EYES_TOPIC = "/robot_face/look_at"
-# latched std_msgs/Bool: True while a LookAt goal owns the head (the gaze manager yields)
-LOOK_AT_ACTIVE_TOPIC = "/gaze_control/look_at_active"
+GAZE_PARTS = ("head", "eyes")  # the parts of /robot/ownership the gaze nodes command
 
 
 class HeadState:
@@ -72,3 +73,61 @@ class HeadCommander:
         point.time_from_start = rospy.Duration.from_sec(cmd.time_from_start_s)
         msg.points = [point]
         self.pub.publish(msg)
+
+
+class GazeClaim:
+    """A gaze node's claim on the head and eyes, yielding at once what a higher role holds.
+
+    While an activity is set (``start(activity)``) the node claims ``head`` and ``eyes`` on
+    /robot/claims, with the parts a role of higher priority claims moved to ``yielded``; this is
+    recomputed in PartClaims' ``on_change`` (the event itself: a gesture waits for the yield) and
+    on each ``update()`` (a claim that expired). ``stop()`` releases both. Every command to a part
+    is sent under ``lock`` after ``may_command(part)``: once the yielded claim is out, the node
+    sends nothing more to that part.
+
+    Example::
+
+        claim = GazeClaim("gaze_manager")
+        claim.start("eyes-then-head gaze")
+        with claim.lock:
+            if claim.may_command("head"):
+                commander.send(cmd)
+    """
+
+    def __init__(self, role: str) -> None:
+        self.lock = threading.RLock()
+        self._activity: str | None = None
+        self._ready = False  # PartClaims calls update() back while it is being built
+        self.claims = PartClaims(role, on_change=self.update)
+        self._ready = True
+
+    def start(self, activity: str) -> tuple[str, ...]:
+        """Claim the head and eyes for ``activity``; returns the parts yielded now."""
+        with self.lock:
+            self._activity = activity
+            return self.update()
+
+    def stop(self) -> None:
+        with self.lock:
+            self._activity = None
+            self.update()
+
+    def update(self) -> tuple[str, ...]:
+        """Claim what no higher role holds, yield the rest; returns the parts yielded."""
+        with self.lock:
+            if not self._ready:
+                return ()
+            if self._activity is None:
+                self.claims.release()
+                return ()
+            yielded = tuple(p for p in GAZE_PARTS if not self.claims.may_command(p))
+            free = tuple(p for p in GAZE_PARTS if p not in yielded)
+            self.claims.claim(free, self._activity, yielded)
+            return yielded
+
+    def may_command(self, part: str) -> bool:
+        return self.claims.may_command(part)
+
+    def held_by(self, part: str) -> str:
+        """Why this node may not command ``part`` now ("" when it may)."""
+        return self.claims.held_by(part)

@@ -3,11 +3,18 @@
 Each goal is validated, its target resolved (TF for points, PeopleListener for persons and
 groups), then :class:`gaze_control.task.LookAtTask` is ticked at ``rate_hz`` with the target in the
 robot's base frame and the head's angles from /joint_states; a target out of view is looked for
-where it was last seen (the robot may be turning) until ``lost_timeout_s``. While a goal runs, a
-latched ``/gaze_control/look_at_active`` (std_msgs/Bool) says True: the gaze manager leaves the
-head alone.
-Every goal ends with a hold command (the head stops where it is) and a result whose ``status``
-says why; SUCCEEDED goals are actionlib-succeeded, PREEMPTED ones preempted, the rest aborted.
+where it was last seen (the robot may be turning) until ``lost_timeout_s``.
+
+Part ownership (role ``look_at`` in /robot/ownership: below ``gesture``, above
+``gaze_manager``): while a goal runs the server claims ``head`` and ``eyes`` on /robot/claims
+(activity ``LookAt <target>``; the gaze manager yields them), and releases them when it ends.
+While a gesture holds the head the server sends nothing to the head or the eyes, moves the head
+to ``yielded`` in its claim at once (claims' ``on_change``), and the goal keeps running: its
+feedback says ``held`` and ``held_by``, the task's lost timer and settling stand still, its
+timeout counts; afterwards it takes the head back and picks up its target.
+Every goal ends with a hold command (the head stops where it is; not while a gesture holds it)
+and a result whose ``status`` says why; SUCCEEDED goals are actionlib-succeeded, PREEMPTED ones
+preempted, the rest aborted.
 """
 
 from __future__ import annotations
@@ -23,22 +30,17 @@ from spring_common.robot_model import Frames
 from spring_common.ros_action import end_goal
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_tf import TF_ERRORS, apply_transform
-from std_msgs.msg import Bool
 
 from gaze_control.config import LookAtServerConfig
 from gaze_control.control import HeadController
 from gaze_control.geometry import HeadKinematics
-from gaze_control.ros_common import (
-    EYES_TOPIC,
-    LOOK_AT_ACTIVE_TOPIC,
-    HeadCommander,
-    HeadState,
-)
+from gaze_control.ros_common import EYES_TOPIC, GAZE_PARTS, GazeClaim, HeadCommander, HeadState
 from gaze_control.targets import group_target, person_face
 from gaze_control.task import GoalSpec, LookAtTask, Outcome, Status, TargetType, validate_goal
 from spring_nvb_msgs.msg import LookAtAction, LookAtFeedback, LookAtGoal, LookAtResult
 
 ACTION = "/behaviour/look_at"
+ROLE = "look_at"
 
 
 class TargetUnavailable(Exception):
@@ -69,8 +71,7 @@ class LookAtServer:
         self.head = HeadState(kin)
         self.commander = HeadCommander(kin)
         self.eyes = rospy.Publisher(EYES_TOPIC, PointStamped, queue_size=1)
-        self.active = rospy.Publisher(LOOK_AT_ACTIVE_TOPIC, Bool, queue_size=1, latch=True)
-        self.active.publish(Bool(False))
+        self.claim = GazeClaim(ROLE)  # released: claims head and eyes while a goal runs
         self.server = actionlib.SimpleActionServer(ACTION, LookAtAction, self._execute,
                                                    auto_start=False)
         self.server.start()
@@ -146,7 +147,7 @@ class LookAtServer:
             outcome = Outcome(Status.FAILED, f"internal error: {err!r}", 0.0, 0.0,
                               rospy.get_time() - start)
         finally:
-            self.active.publish(Bool(False))
+            self.claim.stop()
         result = LookAtResult(status=int(outcome.status), message=outcome.message,
                               pan_error=outcome.pan_error, tilt_error=outcome.tilt_error,
                               duration=outcome.duration_s)
@@ -164,10 +165,14 @@ class LookAtServer:
         if reason is not None:
             return invalid(reason)
         task = LookAtTask(goal, self.controller, self.config.task, start)
-        self.active.publish(Bool(True))
+        self.claim.start(f"LookAt {goal.describe()}")
+        left = self.claim.claims.wait_for_handover(GAZE_PARTS)
+        if left:
+            rospy.logwarn(f"look_at: {', '.join(left)} did not yield the head/eyes in time")
         rate = rospy.Rate(self.config.rate_hz)
         last = rospy.get_time()
         seen_at = None  # (point, frame) where the target was last seen, for when it is not
+        was_held = ""
         try:
             while not rospy.is_shutdown():
                 now = rospy.get_time()
@@ -186,22 +191,31 @@ class LookAtServer:
                 except TargetUnavailable as err:
                     rospy.logwarn_throttle(2.0, f"look_at: {err}")
                     remembered = self._remembered(seen_at)
-                tick = task.tick(now, target, head, dt, remembered)
-                if tick.command is not None:
-                    self.commander.send(tick.command)
-                    if self.config.drive_eyes:
-                        self._send_eyes(*seen_at)
+                self.claim.update()  # takes the head back if its holder's claim expired
+                held_by = self.claim.held_by("head")
+                if held_by != was_held:
+                    rospy.loginfo(f"look_at: {held_by}: not moving the head, goal kept"
+                                  if held_by else "look_at: the head is free again: resuming")
+                    was_held = held_by
+                tick = task.tick(now, target, head, dt, remembered, held_by)
+                with self.claim.lock:  # a yield waits for this command to be out
+                    if tick.command is not None and self.claim.may_command("head"):
+                        self.commander.send(tick.command)
+                        if self.config.drive_eyes and self.claim.may_command("eyes"):
+                            self._send_eyes(*seen_at)
                 if tick.outcome is not None:
                     return tick.outcome
-                if not (math.isnan(tick.pan_error) or math.isnan(tick.tilt_error)):
+                if tick.held or not (math.isnan(tick.pan_error) or math.isnan(tick.tilt_error)):
                     self.server.publish_feedback(
-                        LookAtFeedback(pan_error=tick.pan_error, tilt_error=tick.tilt_error))
+                        LookAtFeedback(pan_error=tick.pan_error, tilt_error=tick.tilt_error,
+                                       held=tick.held, held_by=held_by))
                 rate.sleep()
             return task.fail(Status.FAILED, "node shutting down", rospy.get_time())
         finally:
             head = self.head.latest(math.inf)
-            if head is not None:
-                self.commander.send(self.controller.hold(head))
+            with self.claim.lock:
+                if head is not None and self.claim.may_command("head"):
+                    self.commander.send(self.controller.hold(head))
 
     def _remembered(self, seen_at: tuple | None) -> np.ndarray | None:
         """Where the target was last seen, in the base frame now (the robot may have moved)."""

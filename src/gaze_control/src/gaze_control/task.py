@@ -13,6 +13,11 @@ How a goal ends (``Status`` mirrors spring_nvb_msgs/LookAtResult):
   or OUT_OF_RANGE if the target is then beyond the head's range (the timeout is the requested
   duration, not a failure).
 - any goal: TARGET_LOST when the target has been unavailable for ``lost_timeout_s``.
+
+While a role of higher priority holds the head (a gesture: ``held_by`` given to :meth:`tick`),
+the task sends nothing and keeps running: the errors are still measured, but the lost timer and
+the settle count do not advance (the head cannot move; settling starts again afterwards); the
+goal's timeout still counts. Afterwards it picks up its target again.
 """
 
 from __future__ import annotations
@@ -97,12 +102,14 @@ class Outcome:
 
 @dataclass(frozen=True)
 class Tick:
-    """What one control tick yields: a command (None: hold), the errors, the outcome if over."""
+    """What one control tick yields: a command (None: hold), the errors, the outcome if over;
+    ``held``: the head was held by a higher role (nothing commanded)."""
 
     command: HeadCommand | None
     pan_error: float
     tilt_error: float
     outcome: Outcome | None = None
+    held: bool = False
 
 
 @dataclass(frozen=True)
@@ -138,8 +145,11 @@ class LookAtTask:
         self.start_s = start_s
         self.last_seen_s = start_s
         self.errors = (math.nan, math.nan)
+        self.held_s = 0.0  # how long a higher role held the head during this goal (s)
         self._ideal: HeadAngles | None = None
         self._settled = 0
+        self._last_tick_s = start_s
+        self._held = False
         controller.reset()
 
     def elapsed(self, now_s: float) -> float:
@@ -176,12 +186,25 @@ class LookAtTask:
         return "; ".join(notes)
 
     def tick(self, now_s: float, target: Sequence[float] | None, current: HeadAngles,
-             dt: float, remembered: Sequence[float] | None = None) -> Tick:
+             dt: float, remembered: Sequence[float] | None = None, held_by: str = "") -> Tick:
         """Advance the goal; ``target`` is the point in the base frame, None if unavailable.
 
         While it is unavailable the head turns to ``remembered`` (where the target was last
         seen, in the base frame now) if given: a person lost from the camera's view while the
-        robot turns comes back into it; TARGET_LOST still ends the goal after lost_timeout_s."""
+        robot turns comes back into it; TARGET_LOST still ends the goal after lost_timeout_s.
+        ``held_by`` (non-empty: why) says a higher role holds the head: see :meth:`_held_tick`.
+
+        Example::
+
+            tick = task.tick(now, target, head, 0.05, held_by="head held by gesture (...)")
+            tick.command, tick.held   # None, True
+        """
+        since, self._last_tick_s = self._last_tick_s, now_s
+        if held_by:
+            return self._held_tick(now_s, since, target, current, held_by)
+        if self._held:  # the head is back: what the controller remembers is stale
+            self._held = False
+            self.controller.reset()
         goal, cfg = self.goal, self.config
         ideal, reason = self._solve(target)
         if ideal is None:
@@ -222,8 +245,35 @@ class LookAtTask:
                 out = self._end(Status.SUCCEEDED, f"tracked {what} for {goal.timeout_s:.1f} s",
                                 now_s)
             else:
+                held = f"; the head was held {self.held_s:.1f} s" if self.held_s > 0 else ""
                 out = self._end(Status.TIMED_OUT,
                                 f"not aligned with {what} after {goal.timeout_s:.1f} s (pan error "
-                                f"{_deg(self.errors[0])}, tilt error {_deg(self.errors[1])})",
+                                f"{_deg(self.errors[0])}, tilt error {_deg(self.errors[1])}{held})",
                                 now_s)
         return Tick(command, *self.errors, out)
+
+    def _held_tick(self, now_s: float, since_s: float, target: Sequence[float] | None,
+                   current: HeadAngles, held_by: str) -> Tick:
+        """A tick while a higher role holds the head: no command; the errors are measured; the
+        lost timer and the settle count stand still; the goal's timeout still ends it."""
+        self._held = True
+        held = max(now_s - since_s, 0.0)
+        self.held_s += held
+        self.last_seen_s += held  # the time held does not count as lost
+        self._settled = 0
+        ideal, _ = self._solve(target)
+        if ideal is not None:
+            self.last_seen_s = now_s
+            self._ideal = ideal
+            self.errors = (wrap_angle(ideal.pan - current.pan), ideal.tilt - current.tilt)
+        goal = self.goal
+        out = None
+        if goal.timeout_s > 0.0 and self.elapsed(now_s) >= goal.timeout_s:
+            what, note = goal.describe(), f"{held_by}; held {self.held_s:.1f} s in all"
+            if goal.track:
+                out = self._end(Status.SUCCEEDED, f"tracked {what} for {goal.timeout_s:.1f} s "
+                                f"({note})", now_s)
+            else:
+                out = self._end(Status.TIMED_OUT, f"not aligned with {what} after "
+                                f"{goal.timeout_s:.1f} s: {note}", now_s)
+        return Tick(None, *self.errors, out, held=True)

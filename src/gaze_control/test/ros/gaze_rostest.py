@@ -4,6 +4,9 @@
 Checks go through what the robot does, not what the server says: /joint_states and the TF of
 the head links (robot_state_publisher) for where the head points, TF ``current_gaze_target``
 for the eyes, and every /head_controller/command for the limits of the robot description.
+Part ownership: the test stands in for the gesture server (role ``gesture``) with its own claim
+on /robot/claims, renewed as PartClaims does, and checks by their caller id that the gaze nodes
+send nothing to the head (or eyes) while it holds it.
 """
 
 import math
@@ -23,13 +26,21 @@ from sensor_msgs.msg import JointState
 from spring_common.robot_model import RobotModel
 from spring_common.ros_tf import apply_transform
 from spring_common.testing import wait_for
-from std_msgs.msg import Bool, String
-from trajectory_msgs.msg import JointTrajectory
+from std_msgs.msg import String
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from spring_nvb_msgs.msg import LookAtAction, LookAtGoal, LookAtResult
+from spring_nvb_msgs.msg import LookAtAction, LookAtGoal, LookAtResult, PartClaim
 
 T = 20.0  # timeout of every wait (s)
 DEG = math.pi / 180.0
+GAZE_NODES = ("/gaze_manager", "/look_at_server")
+# a command the node published just before its yielded claim may arrive after it (two topics,
+# two connections): commands received this long after the claim count as sent while held (s)
+REORDER_S = 0.1
+
+
+def caller(msg):
+    return msg._connection_header["callerid"]
 
 
 class Recorder:
@@ -66,8 +77,13 @@ class GazeOnFakeAri(unittest.TestCase):
         cls.tf_listener = tf2_ros.TransformListener(cls.tf)
         cls.commands = Recorder("/head_controller/command", JointTrajectory, keep_all=True)
         cls.joints = Recorder("/joint_states", JointState)
-        cls.active = Recorder("/gaze_control/look_at_active", Bool, keep_all=True)
         cls.manager_state = Recorder("/gaze_manager/state", String, keep_all=True)
+        cls.claims = Recorder("/robot/claims", PartClaim, keep_all=True)
+        cls.eyes = Recorder("/robot_face/look_at", PointStamped, keep_all=True)
+        cls.claims_pub = rospy.Publisher("/robot/claims", PartClaim, queue_size=10, latch=True)
+        cls.head_pub = rospy.Publisher("/head_controller/command", JointTrajectory, queue_size=1)
+        cls.gesture = PartClaim(role="gesture", node=rospy.get_name())
+        cls.renew = rospy.Timer(rospy.Duration(0.5), cls.renew_gesture_claim)
         cls.look_at_pub = rospy.Publisher("/look_at", PointStamped, queue_size=1)
         cls.nav_vel = rospy.Publisher("/nav_vel", Twist, queue_size=1)
         cls.client = actionlib.SimpleActionClient("/behaviour/look_at", LookAtAction)
@@ -76,6 +92,43 @@ class GazeOnFakeAri(unittest.TestCase):
         wait_for(lambda: cls.manager_state.last() is not None, T, "the gaze manager's state")
 
     # helpers -----------------------------------------------------------------------------
+    @classmethod
+    def renew_gesture_claim(cls, _event=None):
+        if cls.gesture.parts:  # renewed like PartClaims does (or it expires after 3 s)
+            cls.gesture.header.stamp = rospy.Time.now()
+            cls.claims_pub.publish(cls.gesture)
+
+    def gesture_holds(self, parts):
+        """Stand in for the gesture server: claim ``parts`` ([] releases); the receive time of
+        the claim on /robot/claims."""
+        n = len(self.claims.all())
+        self.gesture = PartClaim(role="gesture", node=rospy.get_name(), parts=parts,
+                                 activity="gesture 'nod' (stand-in)")
+        type(self).gesture = self.gesture
+        self.gesture.header.stamp = rospy.Time.now()
+        self.claims_pub.publish(self.gesture)
+        return wait_for(lambda: next((t for t, m in self.claims.all()[n:]
+                                      if m.role == "gesture" and list(m.parts) == parts), None),
+                        T, f"the stand-in gesture claim {parts} on /robot/claims")
+
+    def claim_of(self, role, since=0.0):
+        """(receive time, latest claim) of ``role`` received after ``since``, or None."""
+        return next(((t, m) for t, m in reversed(self.claims.all())
+                     if m.role == role and t >= since), None)
+
+    def wait_claim(self, role, what, test):
+        """Wait until the latest claim of ``role`` passes ``test``; (receive time, claim)."""
+        def ok():
+            found = self.claim_of(role)
+            return found if found is not None and test(found[1]) else None
+        return wait_for(ok, T, f"{role}: {what}")
+
+    def renewals(self, role, since):
+        return sum(1 for t, m in self.claims.all() if m.role == role and t > since)
+
+    def from_gaze_nodes(self, recorder, since):
+        return [(t, caller(m)) for t, m in recorder.all() if t > since and caller(m) in GAZE_NODES]
+
     @classmethod
     def head(cls):
         msg = cls.joints.last()
@@ -125,6 +178,10 @@ class GazeOnFakeAri(unittest.TestCase):
 
     def setUp(self):
         self.look_ahead()
+
+    def tearDown(self):
+        if self.gesture.parts:  # a failed hold test must not leave the head held
+            self.gesture_holds([])
 
     # tests -------------------------------------------------------------------------------
     def test_01_point_to_the_left_within_2_degrees(self):
@@ -208,15 +265,21 @@ class GazeOnFakeAri(unittest.TestCase):
         self.send(LookAtGoal.TARGET_PERSON, "s1", timeout=0.0, track=True,
                   feedback=lambda fb: got_feedback.set())
         self.assertTrue(got_feedback.wait(T), "no feedback")
-        # while the goal runs it owns the head: the gaze manager yields
-        wait_for(lambda: self.active.last() is not None and self.active.last().data, T,
-                 "look_at_active true")
-        wait_for(lambda: self.manager_state.last().data == "yielded", T, "manager yielded")
+        # while the goal runs it owns the head and eyes: the gaze manager yields them
+        self.wait_claim("look_at", "claims head and eyes for the goal",
+                        lambda c: set(c.parts) == {"head", "eyes"} and "s1" in c.activity)
+        self.wait_claim("gaze_manager", "yields head and eyes to the goal",
+                        lambda c: set(c.yielded) == {"head", "eyes"} and not c.parts)
+        wait_for(lambda: self.manager_state.last().data.startswith("yielded: head held by "
+                                                                   "look_at"),
+                 T, "manager state yielded, with the reason")
         self.client.cancel_goal()
         res = self.result()
         self.assertEqual(res.status, LookAtResult.PREEMPTED, res.message)
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
-        wait_for(lambda: not self.active.last().data, T, "look_at_active false")
+        self.wait_claim("look_at", "released", lambda c: not c.parts and not c.yielded)
+        self.wait_claim("gaze_manager", "takes head and eyes back",
+                        lambda c: set(c.parts) == {"head", "eyes"})
         # a new goal preempts a running one too
         self.send(LookAtGoal.TARGET_PERSON, "s1", timeout=0.0, track=True)
         wait_for(lambda: self.client.get_state() == GoalStatus.ACTIVE, T, "second goal active")
@@ -300,6 +363,94 @@ class GazeOnFakeAri(unittest.TestCase):
         usage = cli("--point", "1", "2")
         self.assertEqual(usage.returncode, 2)
         self.assertIn("--point: expected 3 arguments", usage.stderr)
+
+    def eyes_on(self, target):
+        msg = PointStamped()
+        msg.header.frame_id = "base_footprint"
+        msg.point.x, msg.point.y, msg.point.z = target
+
+        def on_target():
+            self.look_at_pub.publish(msg)
+            gaze = self.point_in_base("current_gaze_target")
+            eyes = self.point_in_base("sellion_link")
+            a, b = gaze - eyes, target - eyes
+            cos = a @ b / np.linalg.norm(a) / np.linalg.norm(b)
+            return math.acos(np.clip(cos, -1, 1)) < 2 * DEG
+
+        wait_for(on_target, T, "eyes on the /look_at target")
+
+    def test_10_gaze_manager_yields_the_head_to_a_gesture(self):
+        self.wait_claim("gaze_manager", "claims head and eyes",
+                        lambda c: set(c.parts) == {"head", "eyes"})
+        self.gesture_holds(["head"])
+        since, claim = self.wait_claim("gaze_manager", "yields the head",
+                                       lambda c: "head" in c.yielded and "head" not in c.parts)
+        self.assertEqual(list(claim.parts), ["eyes"], claim)  # the eyes are still its own
+        wait_for(lambda: self.manager_state.last().data.startswith(
+            f"yielded: head held by gesture ({rospy.get_name()}: gesture 'nod'"), T,
+            "manager state yielded, naming the gesture")
+        # eyes 19 deg left, past eye_range_rad (17 deg), within the fake eyes' 20 deg: with the
+        # head its own the manager turns it at once
+        eye_z = self.kin.gaze_pose(0.0, 0.0)[2, 3]
+        yaw = 19 * DEG
+        self.eyes_on(np.array([2.5 * math.cos(yaw), 2.5 * math.sin(yaw), eye_z]))
+        looked = rospy.get_time()
+        # two renewals of its claim (1 s apart) with the eyes off-centre: still nothing sent
+        wait_for(lambda: self.renewals("gaze_manager", looked) >= 2, T, "two claim renewals")
+        self.assertEqual(self.from_gaze_nodes(self.commands, since + REORDER_S), [])
+        self.assertTrue(self.manager_state.last().data.startswith("yielded"))
+        self.assertLess(abs(self.head()[0]), 5 * DEG)
+        released = self.gesture_holds([])
+        self.wait_claim("gaze_manager", "takes the head back",
+                        lambda c: set(c.parts) == {"head", "eyes"} and not c.yielded)
+        wait_for(lambda: [n for _, n in self.from_gaze_nodes(self.commands, released)
+                          if n == "/gaze_manager"], T, "the gaze manager commanding the head")
+        wait_for(lambda: self.head()[0] > 10 * DEG, T, "the head following the eyes")
+
+    def test_11_a_look_at_goal_is_held_by_a_gesture_and_resumes(self):
+        point = (1.0, 1.2, 1.2)
+        fbs = []
+        self.send(LookAtGoal.TARGET_POINT, point=point, timeout=15.0, track=True,
+                  feedback=lambda fb: fbs.append((rospy.get_time(), fb)))
+        start = rospy.get_time()
+
+        def aligned_after(t0):
+            return any(t > t0 and not fb.held and abs(fb.pan_error) < 2 * DEG for t, fb in fbs)
+
+        wait_for(lambda: aligned_after(start), T, "the head on the point")
+        self.wait_claim("look_at", "claims head and eyes", lambda c: set(c.parts) == {"head",
+                                                                                    "eyes"})
+        held_at = self.gesture_holds(["head"])
+        since, claim = self.wait_claim("look_at", "yields the head",
+                                       lambda c: list(c.yielded) == ["head"])
+        self.assertEqual(list(claim.parts), ["eyes"], claim)  # the gaze manager stays off them
+        first_held = wait_for(lambda: next((fb for t, fb in fbs if t > held_at and fb.held),
+                                           None), T, "feedback held")
+        self.assertIn(f"head held by gesture ({rospy.get_name()}: gesture 'nod'",
+                      first_held.held_by)
+        # the stand-in gesture turns the head away, as a motion would
+        wait_for(lambda: self.head_pub.get_num_connections() > 0, T, "head controller")
+        away = JointTrajectory(joint_names=["head_1_joint", "head_2_joint"])
+        away.points = [JointTrajectoryPoint(positions=[0.0, 0.0], velocities=[0.0, 0.0],
+                                            time_from_start=rospy.Duration(0.3))]
+        self.head_pub.publish(away)
+        wait_for(lambda: abs(self.head()[0]) < 2 * DEG, T, "the head turned away by the gesture")
+        moved = rospy.get_time()
+        wait_for(lambda: self.renewals("look_at", moved) >= 2, T, "two claim renewals")
+        self.assertEqual(self.from_gaze_nodes(self.commands, since + REORDER_S), [])
+        self.assertEqual(self.from_gaze_nodes(self.eyes, since + REORDER_S), [])
+        self.assertLess(abs(self.head()[0]), 2 * DEG)  # nobody took the head back
+        held = [fb for t, fb in fbs if t > moved]
+        self.assertTrue(held and all(fb.held for fb in held), [fb.held for fb in held])
+        self.assertGreater(held[-1].pan_error, 30 * DEG)  # the error, measured while held
+        released = self.gesture_holds([])
+        self.wait_claim("look_at", "takes the head back", lambda c: set(c.parts) == {"head",
+                                                                                    "eyes"})
+        wait_for(lambda: aligned_after(released), T, "the goal back on the point")
+        res = self.result()
+        self.assertEqual(res.status, LookAtResult.SUCCEEDED, res.message)
+        self.assertAlmostEqual(res.duration, 15.0, delta=0.3)
+        self.assertLess(self.gaze_misalignment(point), 2 * DEG)
 
     def test_99_head_commands_never_exceed_the_limits(self):
         commands = self.commands.all()

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from gaze_control.control import SimulatedHead
+from gaze_control.control import HeadCommand, SimulatedHead
 from gaze_control.task import GoalSpec, LookAtTask, Status, TargetType, TaskConfig, validate_goal
 
 DT = 0.05
@@ -151,3 +151,76 @@ def test_a_well_formed_goal_passes_validation():
 def test_bad_task_config_is_refused(kwargs, match):
     with pytest.raises(ValueError, match=match):
         TaskConfig(**kwargs)
+
+
+HELD = "head held by gesture (/gesture_server: gesture 'nod')"
+
+
+def run_held(kin, controller, goal, target_of_t, held_of_t, max_s=10.0, moved_by_gesture=None):
+    """Like run_task, with ``held_of_t(t)`` saying whether a gesture holds the head; while it
+    does the head is moved by ``moved_by_gesture`` (a HeadCommand) if given, as a gesture would.
+    Returns (outcome, head, [(t, tick)])."""
+    head = SimulatedHead(kin)
+    task = LookAtTask(goal, controller, TaskConfig(), start_s=0.0)
+    ticks = []
+    for k in range(1, int(max_s / DT)):
+        t = k * DT
+        held = held_of_t(t)
+        tick = task.tick(t, target_of_t(t), head.angles, DT, held_by=HELD if held else "")
+        ticks.append((t, tick))
+        if held and moved_by_gesture is not None:
+            head.command(moved_by_gesture)
+        elif tick.command is not None:
+            head.command(tick.command)
+        head.advance(DT)
+        if tick.outcome is not None:
+            return tick.outcome, head, ticks
+    raise AssertionError("the task never ended")
+
+
+def test_a_held_head_gets_no_command_and_the_goal_resumes_after(kin, controller):
+    target = np.array([1.0, 1.5, 1.3])
+    # held from 0.2 s to 2.0 s: the goal cannot settle meanwhile (not track: it would end)
+    out, head, ticks = run_held(kin, controller, point_goal(timeout_s=8.0), lambda t: target,
+                                lambda t: 0.2 <= t < 2.0)
+    held = [tick for t, tick in ticks if 0.2 <= t < 2.0]
+    assert held and all(tick.held and tick.command is None for tick in held)
+    assert all(not tick.held for t, tick in ticks if t >= 2.0)
+    assert out.status == Status.SUCCEEDED, out
+    assert out.duration_s > 2.0  # it settled only after the hold
+    assert head.pan > math.radians(50)
+
+
+def test_the_errors_are_measured_while_held(kin, controller):
+    # the gesture turns the head away (to pan -0.5): the feedback shows the growing error
+    away = HeadCommand(-0.5, 0.0, 0.0, 0.0, 0.2)
+    target = np.array([2.0, 0.0, 1.6])
+    out, _, ticks = run_held(kin, controller, GoalSpec(TargetType.POINT, track=True,
+                                                       timeout_s=6.0),
+                             lambda t: target, lambda t: 1.0 <= t < 3.0, moved_by_gesture=away)
+    assert out.status == Status.SUCCEEDED and "tracked point" in out.message, out
+    late_held = [tick.pan_error for t, tick in ticks if 2.5 <= t < 3.0]
+    assert min(late_held) > 0.4, late_held  # head at -0.5, target straight ahead
+    assert abs(ticks[-1][1].pan_error) < math.radians(2.0)  # back on it at the end
+
+
+def test_the_lost_timer_stands_still_while_held(kin, controller):
+    # unavailable from 0.5 s on; held from 0.6 s to 3.0 s: lost 1 s after the hold, not at 1.5 s
+    out, _, _ = run_held(kin, controller, GoalSpec(TargetType.PERSON, "p1", track=True),
+                         lambda t: np.array([2.0, 1.0, 1.6]) if t < 0.5 else None,
+                         lambda t: 0.6 <= t < 3.0)
+    assert out.status == Status.TARGET_LOST, out
+    expected = 0.5 + TaskConfig().lost_timeout_s + (3.0 - 0.6)
+    assert out.duration_s == pytest.approx(expected, abs=3 * DT)
+
+
+def test_the_goal_timeout_counts_while_held(kin, controller):
+    target = np.array([1.0, 1.5, 1.3])
+    out, _, _ = run_held(kin, controller, point_goal(timeout_s=1.0), lambda t: target,
+                         lambda t: t >= 0.1)
+    assert out.status == Status.TIMED_OUT, out
+    assert out.duration_s == pytest.approx(1.0, abs=DT)
+    assert HELD in out.message and "held 0.9 s in all" in out.message, out.message
+    track = GoalSpec(TargetType.POINT, track=True, timeout_s=1.0)
+    out, _, _ = run_held(kin, controller, track, lambda t: target, lambda t: t >= 0.5)
+    assert out.status == Status.SUCCEEDED and HELD in out.message, out

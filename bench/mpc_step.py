@@ -1,14 +1,27 @@
 #!/usr/bin/env python3
-"""Benchmark of the social MPC's control step: reference (SLSQP + jax) vs fast (jitted) solver.
+"""Benchmark of the social MPC's control step: SLSQP + jax solvers vs the fast (jitted) solver.
 
-The same closed-loop scenario for both, in one process, on one CPU core: the waiting-room world,
-the robot crossing the room from its west side to the doorway, with 5, 10 and 20 people (the
-world's people, then extra walkers looping across the room), simulated by the fake ARI's people
-model (social force, F-formation for the group). Printed per solver and people count: median and
-p95 time of one control step (social cost update: people and groups packed, the reference's
-numpy grid and people disks; + solve), closed-loop cost (the true stage cost
-of the executed steps, people where they really were), path length, time to the goal, closest
-distance to a person, then per people count `speed-up: X` (median step of the reference / fast).
+The same closed-loop scenario for every solver, in one process, on one CPU core: the waiting-room
+world, the robot crossing the room from its west side to the doorway, with 5, 10 and 20 people
+(the world's people, then extra walkers looping across the room), simulated by the fake ARI's
+people model (social force, F-formation for the group), and the fake ARI's /slam/grid_map sensor
+(`ari_fake_robot.local_grid`, not timed: it is the robot's) giving the dynamic obstacles.
+
+Two times per step:
+- ``solve``: the social cost update (people and groups packed, the reference's numpy grid and
+  people disks) + the solve, as before;
+- ``control step``: everything the node does for one command, with the same core functions: the
+  map update (`maps.map_window`, `maps.dynamic_obstacles`, `maps.mpc_obstacles`; the node runs
+  it at ``map_rate_hz``, here at every step: an upper bound) and `Navigator.step` (the window
+  cut, the global path replanned every ``replan_period_s``, waypoints, packing, the solve, the
+  safety checks).
+
+Printed per solver and people count: medians and p95 of both, closed-loop cost (the true stage
+cost of the executed steps, people where they really were), path length, time to the goal,
+closest distance to a person; then per people count the like-for-like ratios against
+``slsqp-pred`` (SLSQP on exactly the fast solver's objective, predicted people):
+``speed-up: X`` (solve) and ``control-step speed-up: Y``; and, for information, the ratio against
+``reference`` (SPRING's method, which optimises another objective: people where they are now).
 
 Run:  .venv/bin/python3 bench/mpc_step.py [--people 5 10 20]   (a sourced workspace is not needed)
 No asserts: it prints numbers.
@@ -41,8 +54,9 @@ from dataclasses import replace  # noqa: E402
 
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
+from ari_fake_robot.local_grid import LocalGridConfig, LocalGridSensor  # noqa: E402
 from ari_fake_robot.people_sim import PeopleSimulation  # noqa: E402
-from social_mpc_nav.grid import Grid, obstacle_cost  # noqa: E402
+from social_mpc_nav.grid import Grid  # noqa: E402
 from social_mpc_nav.model import step as unicycle_step  # noqa: E402
 from social_mpc_nav.mpc import StageCost  # noqa: E402
 from social_mpc_nav.navigator import Goal, Mode, Navigator, Observation, Target  # noqa: E402
@@ -51,6 +65,7 @@ from spring_common.people import Posture  # noqa: E402
 from spring_common.robot_model import BaseLimits, RobotModel  # noqa: E402
 from spring_common.world import World  # noqa: E402
 
+from social_mpc_nav import maps  # noqa: E402
 from social_mpc_nav.config import NavConfig, RobotBounds  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -59,6 +74,7 @@ START = (-5.0, 1.0, 0.0)
 GOAL = (3.2, 0.0, 0.0)  # the doorway ("entrance")
 DT = 0.1  # control period (s), the node's default 10 Hz
 MAX_STEPS = 450
+PERSON_RADIUS_M = 0.25  # people's discs for the simulated /slam/grid_map
 
 
 def robot_bounds() -> RobotBounds:
@@ -111,15 +127,32 @@ def groups_of(people: dict[str, PersonState],
 
 
 def run(solver: str, n_people: int, bounds: RobotBounds) -> dict:
-    """One closed-loop run; times the social cost update (people packing, grid) + the solve."""
+    """One closed-loop run; times the solve (with the social cost update) and the control step
+    (map update + `Navigator.step`)."""
     base = NavConfig()
     cfg = replace(base, mpc=replace(base.mpc, **SOLVERS[solver]))
     world = world_with(n_people)
     occ = world.occupancy()
     mask = Grid(occ.data >= 50, occ.origin_x, occ.origin_y, occ.resolution_m)
     margin = bounds.radius_m + cfg.mpc.inflation_m
-    obstacles = Grid(obstacle_cost(mask.data, occ.resolution_m, margin), occ.origin_x,
-                     occ.origin_y, occ.resolution_m)
+    obstacles = maps.static_obstacles(mask, margin)  # the node's, on every /map
+    sensor = LocalGridSensor(LocalGridConfig(), occ)
+    lcfg = sensor.config
+
+    def map_update(pose, people) -> Grid:
+        """The node's map update (``SocialMpcNode._update_maps`` without ROS): F_obs of the
+        static and the /slam/grid_map's dynamic obstacles, for the MPC."""
+        win = maps.map_window(mask, pose[0], pose[1], cfg.mpc.window_m)
+        dyn = maps.dynamic_obstacles(local[0], pose, win, people.values())
+        return maps.mpc_obstacles(obstacles, win, dyn, margin)
+
+    def sense(pose, people) -> None:
+        """The fake ARI's /slam/grid_map at ``pose`` (robot-centric, base frame)."""
+        xy = np.array([(p.x, p.y) for p in people.values()]).reshape(-1, 2)
+        data = sensor.compute(tuple(pose), xy, np.full(len(xy), PERSON_RADIUS_M))
+        local[0] = Grid(data, lcfg.origin, lcfg.origin, lcfg.resolution_m)
+
+    local: list[Grid | None] = [None]
     nav = Navigator(cfg, bounds)
     stage = StageCost(cfg.mpc, cfg.social, bounds, cfg.modes.intimate_radius_m)
     sim = PeopleSimulation(world, rng=np.random.default_rng(0))
@@ -138,24 +171,30 @@ def run(solver: str, n_people: int, bounds: RobotBounds) -> dict:
     state = np.array(START)
     goal = Goal(Target.POSE, Mode.GO_TO, pose=GOAL)
     people, groups = observe(sim)
-    obs = Observation(0.0, tuple(state), people, groups, mask, obstacles)
+    sense(state, people)
+    obs = Observation(0.0, tuple(state), people, groups, mask, map_update(tuple(state), people))
     rejected = nav.start(goal, obs)
     if rejected is not None:
         raise RuntimeError(f"scenario goal rejected: {rejected.message}")
     nav.step(obs)  # compiles the jitted functions outside the measurement
     nav.start(goal, obs)
-    step_times, cost, length, min_person = [], 0.0, 0.0, math.inf
+    step_times, control_times, cost, length, min_person = [], [], 0.0, 0.0, math.inf
     outcome, t_end = None, math.nan
     goal_vec = np.array([*GOAL, 1.0])
     for k in range(MAX_STEPS):
         t = k * DT
         people, groups = observe(sim)
-        obs = Observation(t, tuple(state), people, groups, mask, obstacles)
+        sense(state, people)
         u_prev = nav.u_prev.copy()
         clock[0] = 0.0
+        t0 = time.perf_counter()
+        obs = Observation(t, tuple(state), people, groups, mask,
+                          map_update(tuple(state), people))
         cmd = nav.step(obs)
+        whole = time.perf_counter() - t0
         if cmd.phase == "moving":
             step_times.append(clock[0])
+            control_times.append(whole)
         u = np.array([cmd.v, cmd.omega])
         cost += stage(state, u, u_prev, goal_vec, pack_people(list(people.values()), 64),
                       pack_groups(groups_of(people, groups), 16), obstacles)
@@ -169,7 +208,10 @@ def run(solver: str, n_people: int, bounds: RobotBounds) -> dict:
             outcome, t_end = cmd.outcome, t + DT
             break
     times = np.array(step_times) * 1e3
+    whole = np.array(control_times) * 1e3
     return {"median_ms": float(np.median(times)), "p95_ms": float(np.percentile(times, 95)),
+            "control_median_ms": float(np.median(whole)),
+            "control_p95_ms": float(np.percentile(whole, 95)),
             "cost": cost, "length_m": length, "time_s": t_end,
             "status": outcome.status.name if outcome else "NOT_DONE", "min_person_m": min_person,
             "steps": len(times)}
@@ -189,14 +231,27 @@ def main() -> None:
     for n in args.people:
         res = {s: run(s, n, bounds) for s in args.solvers}
         for s, r in res.items():
-            print(f"{n:2d} people  {s:10s}  step median {r['median_ms']:7.2f} ms  p95 "
-                  f"{r['p95_ms']:7.2f} ms  closed-loop cost {r['cost']:8.1f}  path "
+            print(f"{n:2d} people  {s:10s}  solve median {r['median_ms']:7.2f} ms  p95 "
+                  f"{r['p95_ms']:7.2f} ms  control step median {r['control_median_ms']:7.2f} ms "
+                  f" p95 {r['control_p95_ms']:7.2f} ms  closed-loop cost {r['cost']:8.1f}  path "
                   f"{r['length_m']:5.2f} m  time {r['time_s']:5.1f} s  closest person "
                   f"{r['min_person_m']:.2f} m  {r['status']} ({r['steps']} steps)")
-        if "reference" in res and "fast" in res:
-            cost_ratio = res["fast"]["cost"] / res["reference"]["cost"]
-            print(f"{n:2d} people  closed-loop cost fast/reference: {cost_ratio:.3f}")
-            print(f"speed-up: {res['reference']['median_ms'] / res['fast']['median_ms']:.1f}")
+        fast = res.get("fast")
+        if fast and "slsqp-pred" in res:  # like for like: the same objective
+            ref = res["slsqp-pred"]
+            print(f"{n:2d} people  closed-loop cost fast/slsqp-pred: "
+                  f"{fast['cost'] / ref['cost']:.3f}")
+            print(f"speed-up: {ref['median_ms'] / fast['median_ms']:.1f} (solve, slsqp-pred / "
+                  f"fast, {n} people)")
+            whole = ref["control_median_ms"] / fast["control_median_ms"]
+            print(f"control-step speed-up: {whole:.1f} (map update + window + plan + solve, "
+                  f"slsqp-pred / fast, {n} people)")
+        if fast and "reference" in res:  # another objective (people now): for information
+            ref = res["reference"]
+            print(f"{n:2d} people  vs reference (people now, another objective): solve "
+                  f"{ref['median_ms'] / fast['median_ms']:.1f}x, control step "
+                  f"{ref['control_median_ms'] / fast['control_median_ms']:.1f}x, closed-loop "
+                  f"cost fast/reference {fast['cost'] / ref['cost']:.3f}")
 
 
 if __name__ == "__main__":

@@ -28,7 +28,6 @@ Both warm-start from the previous solution shifted by one step; only the first c
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 
@@ -40,6 +39,7 @@ from scipy.optimize import minimize
 from social_mpc_nav import social
 from social_mpc_nav.config import ModeParams, MpcParams, RobotBounds
 from social_mpc_nav.grid import Grid, bilinear, window
+from social_mpc_nav.maps import paint_disks
 from social_mpc_nav.model import rollout
 from social_mpc_nav.social import SocialParams
 
@@ -348,23 +348,6 @@ class ReferenceSolver(_SolverBase):
         self._warm = u
         return Solution(u, float(res.fun), time.perf_counter() - t0, int(res.nit),
                         {"message": res.message})
-
-
-def paint_disks(grid: Grid, people: np.ndarray, reach: float) -> np.ndarray:
-    """``grid``'s values plus ``max(0, reach - d)`` around each active person (numpy): the
-    reference's people-as-obstacles term, on its grid."""
-    data = np.array(grid.data, dtype=np.float32, copy=True)
-    res, k = grid.resolution_m, int(math.ceil(reach / grid.resolution_m)) + 1
-    for p in people[people[:, social.PMASK] > 0]:
-        r, c = grid.world_to_cell(p[social.PX], p[social.PY])
-        r0, r1 = max(r - k, 0), min(r + k + 1, data.shape[0])
-        c0, c1 = max(c - k, 0), min(c + k + 1, data.shape[1])
-        if r0 < r1 and c0 < c1:
-            ys = grid.origin_y + (np.arange(r0, r1) + 0.5) * res
-            xs = grid.origin_x + (np.arange(c0, c1) + 0.5) * res
-            d = np.hypot(xs[None, :] - p[social.PX], ys[:, None] - p[social.PY])
-            data[r0:r1, c0:c1] += np.maximum(reach - d, 0.0)
-    return data
 
 
 def make_solver(params: MpcParams, social_params: SocialParams, bounds: RobotBounds,

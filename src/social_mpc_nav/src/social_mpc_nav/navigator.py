@@ -79,6 +79,22 @@ class Goal:
     timeout_s: float = 0.0
 
 
+def describe_goal(goal: Goal) -> str:
+    """A short readable description of ``goal`` (the activity of the base's claim).
+
+    Example: ``describe_goal(Goal(Target.GROUP, Mode.JOIN, "g1"))`` -> ``"join group 'g1'"``.
+    """
+    x, y = goal.pose[0], goal.pose[1]
+    kind = {Target.PERSON: "person", Target.GROUP: "group"}.get(goal.target, "")
+    if goal.mode == Mode.GUIDE:
+        return f"guide person '{goal.target_id}' to ({x:.2f}, {y:.2f})"
+    if goal.mode == Mode.FOLLOW:
+        return f"follow {kind or 'person'} '{goal.target_id}'"
+    if goal.target == Target.POSE:
+        return f"go to ({x:.2f}, {y:.2f})"
+    return f"join {kind} '{goal.target_id}'"
+
+
 @dataclass(frozen=True)
 class Outcome:
     status: Status
@@ -136,6 +152,7 @@ class Navigator:
         self.best_distance = math.inf
         self.t_progress = 0.0
         self.t_stale = None
+        self.last_problem: Problem | None = None  # the MPC's latest problem (for the maps)
 
     def start(self, goal: Goal, obs: Observation) -> Outcome | None:
         """Validate and accept ``goal``; an `Outcome` (and no goal) if it is rejected."""
@@ -149,7 +166,9 @@ class Navigator:
         if bad is not None:
             return bad
         self.goal = goal
-        self.t_start = self.t_progress = self.target_last_seen = obs.t_s
+        self.t_start = self.t_progress = obs.t_s
+        # a target known from memory only was last seen before the goal: count from then
+        self.target_last_seen, self.target_state = self._last_sighting(goal, obs.t_s)
         if goal.target == Target.POSE or goal.mode == Mode.GUIDE:
             try:
                 self.planner.check_goal(obs.static_mask, goal.pose[:2])
@@ -169,6 +188,17 @@ class Navigator:
 
     def cancel(self) -> None:
         self.goal = None
+        self.last_problem = None
+
+    def _last_sighting(self, goal: Goal, now_s: float) -> tuple[float, PersonState | None]:
+        """When the goal's person (or a member of its group) was last seen, and how."""
+        if goal.target == Target.PERSON or goal.mode == Mode.GUIDE:
+            seen, state = self.memory.get(goal.target_id, (now_s, None))
+            return seen, state
+        if goal.target == Target.GROUP:
+            times = self.group_memory.get(goal.target_id, {}).values()
+            return max(times, default=now_s), None
+        return now_s, None
 
     def see(self, obs: Observation) -> None:
         """Keep the people and groups in ``obs`` in memory while no goal runs."""
@@ -244,9 +274,14 @@ class Navigator:
             return lost
         if self._searches(goal) and obs.t_s - self.target_last_seen > cfg.modes.memory_s:
             return self._look_back(obs)
+        if goal.mode == Mode.FOLLOW and goal.target_id not in obs.people:
+            # memory dropped them (it keeps people memory_s after their last sighting)
+            return self._end(Status.TARGET_LOST, f"lost person '{goal.target_id}': not seen for "
+                             f"{obs.t_s - self.target_last_seen:.1f} s")
         final, heading = self._final_goal(obs)
         if final is None:  # JOIN with no approach pose, waiting
-            return self._stop(phase=f"waiting for an approach pose: {self.approach.reason}")
+            why = self.approach.reason if self.approach is not None else "target not in view"
+            return self._stop(phase=f"waiting for an approach pose: {why}")
         self.final = final
         dist = self._distance(obs)
         # progress watchdog (not in FOLLOW, where the target may stand still next to us)
@@ -291,7 +326,14 @@ class Navigator:
         groups = self._mpc_groups(obs)
         problem = Problem(np.asarray(obs.robot, float), self.u_prev.copy(), mpc_goal, people,
                           groups, obs.obstacles)
+        self.last_problem = problem
         sol = self.solver.solve(problem)
+        if not np.all(np.isfinite(sol.controls)):
+            bad = int(np.sum(~np.isfinite(sol.controls)))
+            self.solver.reset()  # never warm-start from it
+            return self._end(Status.FAILED, f"the MPC ({self.cfg.mpc.solver} solver) returned "
+                             f"{bad} non-finite controls (first {tuple(sol.controls[0])}); "
+                             "stopped", dist)
         v, w = sol.controls[0]
         v = self._guide_limit(obs, v)
         v = self._safety(obs, v, w)
@@ -304,6 +346,7 @@ class Navigator:
 
     def _end(self, status: Status, message: str, distance: float = math.nan) -> Command:
         self.goal = None
+        self.last_problem = None
         cmd = self._stop(distance, phase="done")
         cmd.outcome = Outcome(status, message)
         return cmd
@@ -422,7 +465,9 @@ class Navigator:
             self._update_approach(obs)
             return (self.approach.pose if self.approach else None), True
         if goal.mode == Mode.FOLLOW:
-            p = obs.people[goal.target_id]
+            p = obs.people.get(goal.target_id)
+            if p is None:  # step ends the goal TARGET_LOST before asking
+                return None, True
             rx, ry = obs.robot[:2]
             d = math.hypot(rx - p.x, ry - p.y)
             k = self.cfg.modes.follow_distance_m / max(d, 1e-6)

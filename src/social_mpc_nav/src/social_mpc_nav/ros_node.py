@@ -23,22 +23,30 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import Pose2D, PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Path
-from scipy import ndimage
 from spring_common.people import Posture
 from spring_common.ros_action import end_goal
+from spring_common.ros_ownership import PartClaims
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_base_limits, load_frames, load_robot_model
 from spring_common.ros_tf import TF_ERRORS, lookup_pose2d, yaw_of
 
-from social_mpc_nav import social
+from social_mpc_nav import maps, social
 from social_mpc_nav.config import NavConfig, RobotBounds
-from social_mpc_nav.grid import Grid, obstacle_cost, occupied_mask, resample, window
-from social_mpc_nav.navigator import Goal, Mode, Navigator, Observation, Outcome, Status, Target
+from social_mpc_nav.grid import Grid, occupied_mask
+from social_mpc_nav.navigator import (
+    Goal,
+    Mode,
+    Navigator,
+    Observation,
+    Outcome,
+    Status,
+    Target,
+    describe_goal,
+)
 from social_mpc_nav.social import PersonState
 from spring_nvb_msgs.msg import NavigateAction, NavigateFeedback, NavigateGoal, NavigateResult
 
-MAP_TOPICS = ("local_static_raw_map", "obstacle_map", "local_map", "local_static_cost_map",
-              "local_social_cost_map", "global_map")
+MAP_TOPICS = maps.MAP_NAMES
 
 
 def grid_from_msg(msg: OccupancyGrid) -> tuple[Grid, float]:
@@ -76,6 +84,9 @@ class SocialMpcNode:
         self.bounds = RobotBounds.from_robot(load_base_limits(), model.base_radius_m)
         self.frames = load_frames()
         self.navigator = Navigator(self.cfg, self.bounds)
+        # this node is the role "navigation" of /robot/ownership and drives the base (nav_vel);
+        # raises ValueError (the node stops naming it) when /robot/ownership is not loaded
+        self.claims = PartClaims("navigation")
         self.lock = threading.Lock()
         self.nav_lock = threading.Lock()  # the idle timer's observations vs a goal's start
         self.static_mask: Grid | None = None
@@ -116,15 +127,12 @@ class SocialMpcNode:
             rospy.logerr_throttle(5.0, f"social_mpc: ignoring /map: {err}")
             return
         mask = Grid(occupied_mask(grid.data), grid.origin_x, grid.origin_y, grid.resolution_m)
-        margin = self.bounds.radius_m + self.cfg.mpc.inflation_m
-        cost = Grid(obstacle_cost(mask.data, mask.resolution_m, margin).astype(np.float32),
-                    mask.origin_x, mask.origin_y, mask.resolution_m)
+        cost = maps.static_obstacles(mask, self.margin_m)
         with self.lock:
             self.static_mask, self.static_cost, self.obstacles = mask, cost, cost
-        dist = ndimage.distance_transform_edt(~mask.data) * mask.resolution_m
-        dilated = dist < self.bounds.radius_m
-        self.map_pubs["global_map"].publish(grid_to_msg(mask, 100.0 * dilated, self.frames.map,
-                                                        rospy.Time.now()))
+        dilated = maps.dilated(mask, self.bounds.radius_m)
+        self.map_pubs["global_map"].publish(grid_to_msg(mask, 100.0 * dilated.data,
+                                                        self.frames.map, rospy.Time.now()))
         rospy.loginfo(f"social_mpc: map {grid.data.shape[1]}x{grid.data.shape[0]} at "
                       f"{grid.resolution_m:.3f} m")
 
@@ -149,6 +157,11 @@ class SocialMpcNode:
         return Observation(rospy.get_time(), self.robot_pose(), people, groups, mask, obstacles)
 
     # -- maps --------------------------------------------------------------------------------
+    @property
+    def margin_m(self) -> float:
+        """The obstacle margin r of F_obs: base radius + inflation (m)."""
+        return self.bounds.radius_m + self.cfg.mpc.inflation_m
+
     def _dynamic(self, like: Grid, robot, people) -> np.ndarray:
         """Occupied cells of the fresh /slam/grid_map on ``like``'s cells (people removed: the
         social cost handles them, with their motion)."""
@@ -171,15 +184,7 @@ class SocialMpcNode:
         local = Grid(local.data, 0.0, 0.0, local.resolution_m)
         ox = fx + c * msg.info.origin.position.x - s * msg.info.origin.position.y
         oy = fy + s * msg.info.origin.position.x + c * msg.info.origin.position.y
-        values = resample(local, (ox, oy, fyaw + yaw0), like, fill=0)
-        occupied = values >= 50
-        if people:
-            xs = like.origin_x + (np.arange(like.shape[1]) + 0.5) * like.resolution_m
-            ys = like.origin_y + (np.arange(like.shape[0]) + 0.5) * like.resolution_m
-            gx, gy = np.meshgrid(xs, ys)
-            for p in people.values():
-                occupied &= (gx - p.x) ** 2 + (gy - p.y) ** 2 > 0.5**2
-        return occupied
+        return maps.dynamic_obstacles(local, (ox, oy, fyaw + yaw0), like, people.values())
 
     def _on_map_timer(self, _event) -> None:
         try:
@@ -188,67 +193,56 @@ class SocialMpcNode:
             rospy.logerr_throttle(5.0, f"social_mpc: map update failed: {err}")
 
     def _update_maps(self) -> None:
+        """The MPC's obstacle cost (static and dynamic obstacles) and the /slam/* maps."""
         with self.lock:
             mask, static_cost = self.static_mask, self.static_cost
         robot = self.robot_pose()
         if mask is None or robot is None:
             return
         obs = self.observe()
-        shape = (int(round(self.cfg.mpc.window_m / mask.resolution_m)),) * 2
-        win_mask = window(Grid(mask.data.astype(np.float32), mask.origin_x, mask.origin_y,
-                               mask.resolution_m), robot[0], robot[1], shape, fill=1.0)
+        win_mask = maps.map_window(mask, robot[0], robot[1], self.cfg.mpc.window_m)
         dyn = self._dynamic(win_mask, robot, obs.people)
-        margin = self.bounds.radius_m + self.cfg.mpc.inflation_m
-        both = (win_mask.data > 0.5) | dyn
-        cost = Grid(obstacle_cost(both, mask.resolution_m, margin).astype(np.float32),
-                    win_mask.origin_x, win_mask.origin_y, win_mask.resolution_m)
-        # the MPC's window: static cost everywhere, dynamic obstacles near the robot
-        full = static_cost.data.copy()
-        r0 = int(round((cost.origin_y - static_cost.origin_y) / static_cost.resolution_m))
-        c0 = int(round((cost.origin_x - static_cost.origin_x) / static_cost.resolution_m))
-        h, w = full.shape
-        rs, re, cs, ce = max(r0, 0), min(r0 + shape[0], h), max(c0, 0), min(c0 + shape[1], w)
-        if rs < re and cs < ce:
-            full[rs:re, cs:ce] = cost.data[rs - r0:re - r0, cs - c0:ce - c0]
+        obstacles = maps.mpc_obstacles(static_cost, win_mask, dyn, self.margin_m)
         with self.lock:
-            self.obstacles = Grid(full, static_cost.origin_x, static_cost.origin_y,
-                                  static_cost.resolution_m)
-        self._publish_maps(robot, win_mask, dyn, obs, margin)
+            self.obstacles = obstacles
+        self._publish_maps(robot, win_mask, dyn, obstacles, obs)
 
-    def _publish_maps(self, robot, win_mask: Grid, dyn: np.ndarray, obs: Observation,
-                      margin: float) -> None:
+    def _publish_maps(self, robot, win_mask: Grid, dyn: np.ndarray, obstacles: Grid,
+                      obs: Observation) -> None:
         if not any(p.get_num_connections() for p in self.map_pubs.values()):
             return
-        size = int(round(self.cfg.node.local_map_size_m / win_mask.resolution_m))
-        local = window(win_mask, robot[0], robot[1], (size, size), fill=1.0)
-        local_dyn = window(Grid(dyn.astype(np.float32), win_mask.origin_x, win_mask.origin_y,
-                                win_mask.resolution_m), robot[0], robot[1], (size, size), 0.0)
-        res = local.resolution_m
-        static_occ = local.data > 0.5
-        raw = ndimage.distance_transform_edt(~static_occ) * res < self.bounds.radius_m
-        dyn_occ = local_dyn.data > 0.5
+        # the people and groups of the MPC's latest problem (those it optimised against, as it
+        # packed them) while a goal runs, else everyone tracked now
+        problem = self.navigator.last_problem if self.active else None
+        if problem is not None:
+            people, groups = problem.people, problem.groups
+        else:
+            people = social.pack_people(list(obs.people.values()), max(len(obs.people), 1),
+                                        self.cfg.social.sitting_scale)
+            groups = social.pack_groups(self.navigator._all_groups(obs),
+                                        max(len(obs.groups), 1),
+                                        self.cfg.social.group_sigma_scale)
+        reach = self.navigator.solver.obj.reach
+        local = maps.local_maps(robot, win_mask, dyn, obstacles, people, groups,
+                                self.cfg.social, self.bounds.radius_m, self.margin_m, reach,
+                                self.cfg.node.local_map_size_m)
         stamp, frame = rospy.Time.now(), self.frames.map
-        pub = self.map_pubs
-        pub["local_static_raw_map"].publish(grid_to_msg(local, 100.0 * raw, frame, stamp))
-        pub["obstacle_map"].publish(grid_to_msg(local, 100.0 * dyn_occ, frame, stamp))
-        pub["local_map"].publish(grid_to_msg(local, 100.0 * (raw | dyn_occ), frame, stamp))
-        cost = obstacle_cost(static_occ, res, margin)
-        pub["local_static_cost_map"].publish(grid_to_msg(local, 100.0 * cost / margin, frame,
-                                                         stamp))
-        people = social.pack_people(list(obs.people.values()), max(len(obs.people), 1),
-                                    self.cfg.social.sitting_scale)
-        groups = social.pack_groups(self.navigator._all_groups(obs), max(len(obs.groups), 1),
-                                    self.cfg.social.group_sigma_scale)
-        soc = social.social_grid(people, groups, self.cfg.social, local.origin_x, local.origin_y,
-                                 res, (size, size))
-        peak = max(self.cfg.social.amplitude, self.cfg.social.group_weight)
-        pub["local_social_cost_map"].publish(grid_to_msg(local, 100.0 * soc / peak, frame, stamp))
+        for name, grid in local.items():
+            self.map_pubs[name].publish(grid_to_msg(grid, grid.data, frame, stamp))
 
     # -- outputs -----------------------------------------------------------------------------
-    def publish_cmd(self, v: float, w: float) -> None:
+    def publish_cmd(self, v: float, w: float) -> bool:
+        """Publish on nav_vel; a non-finite command is never sent: zero instead, and False
+        (the caller aborts the goal)."""
+        ok = math.isfinite(v) and math.isfinite(w)
+        if not ok:
+            rospy.logerr_throttle(1.0, f"social_mpc: non-finite command (v={v}, omega={w}): "
+                                  "sending zero instead")
+            v, w = 0.0, 0.0
         msg = Twist()
         msg.linear.x, msg.angular.z = v, w
         self.cmd_pub.publish(msg)
+        return ok
 
     def _on_idle_timer(self, _event) -> None:
         if not self.active:
@@ -349,6 +343,7 @@ class SocialMpcNode:
                 return self._finish(rejected, distance, t0)
             rospy.loginfo(f"social_mpc: goal {goal.mode.name} {goal.target.name} "
                           f"'{goal.target_id}' pose {tuple(round(v, 2) for v in goal.pose)}")
+            self.claims.claim(["base"], describe_goal(goal))
             rate = rospy.Rate(self.cfg.node.rate_hz)
             while not rospy.is_shutdown():
                 if self.server.is_preempt_requested():
@@ -359,7 +354,10 @@ class SocialMpcNode:
                     return self._finish(Outcome(Status.PREEMPTED, why), distance, t0)
                 obs = self.observe()
                 cmd = self.navigator.step(obs)
-                self.publish_cmd(cmd.v, cmd.omega)
+                if not self.publish_cmd(cmd.v, cmd.omega):
+                    self.navigator.cancel()
+                    return self._finish(Outcome(Status.FAILED, f"non-finite command (v={cmd.v}, "
+                                                f"omega={cmd.omega}): stopped"), distance, t0)
                 self._show_plan(self.navigator.final, self.navigator.path)
                 distance = cmd.distance
                 if cmd.outcome is not None:
@@ -381,6 +379,7 @@ class SocialMpcNode:
                              distance, t0)
         finally:
             self.publish_cmd(0.0, 0.0)
+            self.claims.release()
             self._show_plan(None, None)
             self.active = False
 

@@ -17,7 +17,7 @@ from social_mpc_nav.ros_testing import Nav, Trace, wait_tracked
 from spring_common.robot_model import BaseLimits, RobotModel
 from spring_common.testing import wait_for
 
-from spring_nvb_msgs.msg import NavigateGoal, NavigateResult
+from spring_nvb_msgs.msg import NavigateGoal, NavigateResult, PartClaim
 
 INTIMATE_M = 0.45
 G1 = ("p2", "p3", "p4")
@@ -36,7 +36,10 @@ class NavWaitingRoom(unittest.TestCase):
         cls.maps = {}
         cls.subs = [rospy.Subscriber(f"/slam/{n}", OccupancyGrid,
                                      lambda m, n=n: cls.maps.__setitem__(n, m)) for n in SLAM]
-        cls.paths, cls.goals = [], []
+        cls.paths, cls.goals, cls.claims = [], [], []
+        cls.subs.append(rospy.Subscriber(
+            "/robot/claims", PartClaim, lambda m: cls.claims.append(
+                (rospy.get_time(), m.role, tuple(m.parts), m.activity)), queue_size=50))
         cls.subs += [rospy.Subscriber("/social_mpc/path", Path, cls.paths.append),
                      rospy.Subscriber("/social_mpc/goal", PoseStamped, cls.goals.append)]
         cls.static_map = wait_for(lambda: rospy.wait_for_message("/map", OccupancyGrid, 5.0),
@@ -95,6 +98,12 @@ class NavWaitingRoom(unittest.TestCase):
                                mode=NavigateGoal.MODE_JOIN, target_id="g1", timeout=80.0)
         t1 = rospy.get_time()
         self.assertEqual(res.status, NavigateResult.SUCCEEDED, res.message)
+        # the base was claimed by the role navigation during the goal, released at its end
+        during = [c for c in self.claims if c[1] == "navigation" and t0 <= c[0] <= t1]
+        self.assertIn(("base",), [c[2] for c in during], f"no claim of the base: {during}")
+        self.assertIn("join group 'g1'", [c[3] for c in during if c[2]])
+        wait_for(lambda: any(c[1] == "navigation" and not c[2] and c[0] >= t1 - 0.5
+                             for c in self.claims), 5.0, "the base released after the goal")
         members = np.array([self.trace.person_at(pid, t1, 30.0) or (np.nan, np.nan)
                             for pid in G1])
         self.assertFalse(np.isnan(members).any(), f"members not all seen: {members}")
@@ -156,6 +165,14 @@ class NavWaitingRoom(unittest.TestCase):
         raw = np.asarray(self.maps["local_static_raw_map"].data)
         obst = np.asarray(self.maps["obstacle_map"].data)
         self.assertTrue((local == np.maximum(raw, obst)).all(), "local_map = max of both")
+        # the MPC's obstacle cost holds the obstacles of /slam/grid_map (same update)
+        def one_update():
+            o, c = self.maps["obstacle_map"], self.maps["local_static_cost_map"]
+            return (o, c) if o.header.stamp == c.header.stamp else None
+
+        o, c = wait_for(one_update, 10.0, "obstacle_map and local_static_cost_map of one update")
+        obst, cost = np.asarray(o.data), np.asarray(c.data)
+        self.assertTrue((cost[obst == 100] == 100).all(), "an obstacle missing from the cost")
         # people in view make a social cost
         wait_for(lambda: np.max(self.maps["local_social_cost_map"].data) > 20, 20.0,
                  "social cost around the people in view")

@@ -193,3 +193,49 @@ def test_a_group_seen_two_members_at_a_time_is_joined_as_a_whole(config, bounds,
     # c, seen in another group since, is no longer g's
     nav.see(Observation(2.0, (-2.0, 0.0, 0.0), {"b": b, "c": c}, {"h": ("b", "c")}, *hall))
     assert nav._remember(two).groups["g"] == ("a", "b")
+
+
+@pytest.mark.parametrize("mode", [Mode.FOLLOW, Mode.JOIN, Mode.GUIDE])
+def test_a_target_known_only_from_memory_is_lost_when_memory_drops_it(config, bounds, hall, mode):
+    # seen at t=0 while idle, out of view when the goal starts and after: the goal ends
+    # TARGET_LOST with the robot stopped (FOLLOW used to raise KeyError once memory dropped the
+    # person), counted from when they were last seen, not from the goal's start
+    person = PersonState(2.0, 0.0, math.pi, id="p")
+    nav = Navigator(config, bounds)
+    nav.see(Observation(0.0, (-2.0, 0.0, 0.0), {"p": person}, {}, *hall))
+    t0 = config.modes.memory_s - 1.0
+    goal = Goal(Target.PERSON, mode, target_id="p", pose=(-3.0, 2.0, 0.0))
+    assert nav.start(goal, Observation(t0, (-2.0, 0.0, 0.0), {}, {}, *hall)) is None
+    limit = config.modes.memory_s * (1.0 if mode == Mode.FOLLOW else 3.0)
+    t, cmd = t0, None
+    while t < t0 + 4 * config.modes.memory_s:
+        t += DT
+        cmd = nav.step(Observation(t, (-2.0, 0.0, 0.0), {}, {}, *hall))
+        if cmd.outcome is not None:
+            break
+    assert cmd.outcome is not None and cmd.outcome.status == Status.TARGET_LOST, cmd
+    assert "lost person 'p'" in cmd.outcome.message
+    assert (cmd.v, cmd.omega) == (0.0, 0.0)
+    assert t == pytest.approx(limit, abs=2 * DT), "lost counted from the last sighting (t=0)"
+    assert nav.step(Observation(t + DT, (-2.0, 0.0, 0.0), {}, {}, *hall)).v == 0.0  # idle
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_non_finite_mpc_controls_stop_the_robot_and_fail_the_goal(config, bounds, hall, bad):
+    nav = Navigator(config, bounds)
+    obs = Observation(0.0, (-3.0, 0.0, 0.0), {}, {}, *hall)
+    assert nav.start(Goal(Target.POSE, Mode.GO_TO, pose=(3.0, 0.0, 0.0)), obs) is None
+    assert nav.step(obs).v > 0.0  # moving, so that a stop is a change
+    real = nav.solver.solve
+
+    def broken(problem):
+        sol = real(problem)
+        sol.controls[0] = (0.3, bad)
+        return sol
+
+    nav.solver.solve = broken
+    cmd = nav.step(Observation(DT, (-3.0, 0.0, 0.0), {}, {}, *hall))
+    assert (cmd.v, cmd.omega) == (0.0, 0.0)
+    assert cmd.outcome is not None and cmd.outcome.status == Status.FAILED, cmd
+    assert "non-finite" in cmd.outcome.message and "MPC" in cmd.outcome.message
+    assert nav.goal is None and (nav.u_prev == 0.0).all()

@@ -30,3 +30,6 @@ face_height:                  # person goals look at the person_<id> ground posi
   sitting_m: 1.2              # default 1.2
   other_m: 1.4                # crouching, unknown posture; default 1.4
 drive_eyes: true              # also send the target to /robot_face/look_at (eyes and head agree), default true
+person_memory_s: 3.0          # a person seen this recently (s), not tracked now: a goal looks where they
+                              # were last seen (TARGET_LOST after lost_timeout_s unless seen again);
+                              # 0 = INVALID_GOAL at once, default 3.0

@@ -3,7 +3,9 @@
 Each goal is validated, its target resolved (TF for points, PeopleListener for persons and
 groups), then :class:`gaze_control.task.LookAtTask` is ticked at ``rate_hz`` with the target in the
 robot's base frame and the head's angles from /joint_states; a target out of view is looked for
-where it was last seen (the robot may be turning) until ``lost_timeout_s``.
+where it was last seen (the robot may be turning) until ``lost_timeout_s``. A person goal for
+someone not tracked now but seen within ``person_memory_s`` starts that way (a timer notes where
+each tracked person is, 10 Hz) instead of being INVALID_GOAL.
 
 Part ownership (role ``look_at`` in /robot/ownership: below ``gesture``, above
 ``gaze_manager``): while a goal runs the server claims ``head`` and ``eyes`` on /robot/claims
@@ -20,6 +22,7 @@ preempted, the rest aborted.
 from __future__ import annotations
 
 import math
+import threading
 
 import actionlib
 import numpy as np
@@ -35,12 +38,15 @@ from gaze_control.config import LookAtServerConfig
 from gaze_control.control import HeadController
 from gaze_control.geometry import HeadKinematics
 from gaze_control.ros_common import EYES_TOPIC, GAZE_PARTS, GazeClaim, HeadCommander, HeadState
-from gaze_control.targets import group_target, person_face
+from gaze_control.targets import PersonMemory, group_target, person_face
 from gaze_control.task import GoalSpec, LookAtTask, Outcome, Status, TargetType, validate_goal
 from spring_nvb_msgs.msg import LookAtAction, LookAtFeedback, LookAtGoal, LookAtResult
 
 ACTION = "/behaviour/look_at"
 ROLE = "look_at"
+MEMORY_PERIOD_S = 0.1  # how often where the tracked people are is noted (s)
+
+SeenAt = tuple[tuple[float, float, float], str]  # a point, its frame
 
 
 class TargetUnavailable(Exception):
@@ -72,6 +78,9 @@ class LookAtServer:
         self.commander = HeadCommander(kin)
         self.eyes = rospy.Publisher(EYES_TOPIC, PointStamped, queue_size=1)
         self.claim = GazeClaim(ROLE)  # released: claims head and eyes while a goal runs
+        self.memory = PersonMemory(config.person_memory_s)
+        self._memory_lock = threading.Lock()
+        self._memory_timer = rospy.Timer(rospy.Duration(MEMORY_PERIOD_S), self._note_people)
         self.server = actionlib.SimpleActionServer(ACTION, LookAtAction, self._execute,
                                                    auto_start=False)
         self.server.start()
@@ -117,25 +126,51 @@ class LookAtServer:
             raise TargetUnavailable(f"no member of group '{goal.target_id}' is tracked")
         return self._to_base(ref, found[0]), found[0], ref
 
-    def _check_target(self, goal: GoalSpec) -> str | None:
-        """None if the target can be found within frame_wait_s, else why it is an invalid goal."""
+    def _note_people(self, _event: object) -> None:
+        now = rospy.get_time()
+        faces = {pid: person_face(person, self.config.face_height)
+                 for pid, person in self.people.persons().items()}
+        with self._memory_lock:
+            for pid, face in faces.items():
+                self.memory.see(pid, face, now)
+
+    def _recall(self, goal: GoalSpec) -> SeenAt | None:
+        """Where a person goal's person was last seen, if recently (person_memory_s)."""
+        if goal.target_type != TargetType.PERSON:
+            return None
+        with self._memory_lock:
+            point = self.memory.recall(goal.target_id, rospy.get_time())
+        return None if point is None else (point, self.people.reference_frame)
+
+    def _check_target(self, goal: GoalSpec) -> tuple[str | None, SeenAt | None]:
+        """(None, None) if the target can be found within frame_wait_s; (None, where) for a
+        person not tracked now but seen recently; else (why it is an invalid goal, None)."""
         deadline = rospy.get_time() + self.config.frame_wait_s
         while True:
             try:
                 self._resolve(goal)
-                return None
+                return None, None
             except TargetUnavailable as err:
                 last = str(err)
+            recalled = self._recall(goal)
+            if recalled is not None:
+                rospy.loginfo(f"look_at: {goal.describe()} is not tracked now but was seen "
+                              f"within {self.config.person_memory_s:.1f} s: looking where")
+                return None, recalled
             if rospy.get_time() >= deadline or rospy.is_shutdown():
                 break
             rospy.sleep(0.05)
         if goal.target_type == TargetType.PERSON:
             known = sorted(self.people.persons())
-            return f"unknown person id '{goal.target_id}': not tracked; tracked persons: {known}"
+            with self._memory_lock:
+                recent = self.memory.recent(rospy.get_time())
+            return (f"unknown person id '{goal.target_id}': not tracked; tracked persons: "
+                    f"{known}; seen within {self.config.person_memory_s:.1f} s: {recent}"), None
         if goal.target_type == TargetType.GROUP:
             known = sorted(self.people.groups())
-            return f"unknown group id '{goal.target_id}' ({last}); published groups: {known}"
-        return f"target frame '{goal.frame_id}' cannot be used: {last}"
+            return (f"unknown group id '{goal.target_id}' ({last}); published groups: "
+                    f"{known}"), None
+        return f"target frame '{goal.frame_id}' cannot be used: {last}", None
 
     # goal execution -------------------------------------------------------------------------
     def _execute(self, msg: LookAtGoal) -> None:
@@ -159,9 +194,9 @@ class LookAtServer:
         def invalid(reason: str) -> Outcome:
             return Outcome(Status.INVALID_GOAL, reason, 0.0, 0.0, rospy.get_time() - start)
 
-        reason = validate_goal(goal)
+        reason, recalled = validate_goal(goal), None
         if reason is None:
-            reason = self._check_target(goal)
+            reason, recalled = self._check_target(goal)
         if reason is not None:
             return invalid(reason)
         task = LookAtTask(goal, self.controller, self.config.task, start)
@@ -171,7 +206,7 @@ class LookAtServer:
             rospy.logwarn(f"look_at: {', '.join(left)} did not yield the head/eyes in time")
         rate = rospy.Rate(self.config.rate_hz)
         last = rospy.get_time()
-        seen_at = None  # (point, frame) where the target was last seen, for when it is not
+        seen_at = recalled  # (point, frame) where the target was last seen, for when it is not
         was_held = ""
         try:
             while not rospy.is_shutdown():
@@ -217,7 +252,7 @@ class LookAtServer:
                 if head is not None and self.claim.may_command("head"):
                     self.commander.send(self.controller.hold(head))
 
-    def _remembered(self, seen_at: tuple | None) -> np.ndarray | None:
+    def _remembered(self, seen_at: SeenAt | None) -> np.ndarray | None:
         """Where the target was last seen, in the base frame now (the robot may have moved)."""
         if seen_at is None:
             return None

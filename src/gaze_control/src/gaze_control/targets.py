@@ -7,13 +7,16 @@ A group is looked at at its centre or at one member, chosen by ``group_policy``:
 - ``center``: the mean position of the fresh members, at standing face height;
 - ``nearest``: the member nearest to the robot;
 - ``speaking``: the member who speaks (the nearest speaker), else the nearest member.
+
+:class:`PersonMemory` keeps where each person was last seen for ``memory_s``: a goal for someone
+the camera lost a moment ago looks where they were rather than being refused.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from spring_common.people import Posture, TrackedPerson
 
@@ -78,3 +81,42 @@ def group_target(
         pool = speakers or fresh
     chosen = min(pool, key=distance)
     return person_face(chosen, heights), f"member '{chosen.id}'"
+
+
+@dataclass
+class PersonMemory:
+    """Where each person was last seen (a point in the people's reference frame), for
+    ``memory_s`` seconds (0: no memory).
+
+    Example::
+
+        memory = PersonMemory(3.0)
+        memory.see("p1", (2.0, 1.0, 1.6), now_s=10.0)
+        memory.recall("p1", now_s=12.0)   # (2.0, 1.0, 1.6)
+        memory.recall("p1", now_s=13.5)   # None: forgotten
+    """
+
+    memory_s: float
+    _seen: dict[str, tuple[float, tuple[float, float, float]]] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.memory_s) and self.memory_s >= 0.0):
+            raise ValueError(f"person_memory_s: {self.memory_s!r} must be a finite number >= 0 "
+                             "(0 = no memory)")
+
+    def see(self, person_id: str, point: Sequence[float], now_s: float) -> None:
+        x, y, z = (float(v) for v in point)
+        if all(math.isfinite(v) for v in (x, y, z)):
+            self._seen[person_id] = (now_s, (x, y, z))
+
+    def recall(self, person_id: str, now_s: float) -> tuple[float, float, float] | None:
+        """Where ``person_id`` was last seen, if within ``memory_s`` of ``now_s``."""
+        seen = self._seen.get(person_id)
+        if seen is None or now_s - seen[0] > self.memory_s:
+            return None
+        return seen[1]
+
+    def recent(self, now_s: float) -> list[str]:
+        """The ids seen within ``memory_s``, sorted (older ones are forgotten)."""
+        self._seen = {k: v for k, v in self._seen.items() if now_s - v[0] <= self.memory_s}
+        return sorted(self._seen)

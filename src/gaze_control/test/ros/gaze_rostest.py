@@ -240,6 +240,12 @@ class GazeOnFakeAri(unittest.TestCase):
         self.assertIn("lost person 'w2'", res.message)
         self.assertAlmostEqual(self.head()[0], self.model.joint("head_1_joint").upper,
                                delta=2 * DEG)
+        # asked again at once: w2 is not tracked, but was seen within person_memory_s (3 s): the
+        # goal is accepted and looks where w2 was (no INVALID_GOAL 'not tracked')
+        self.send(LookAtGoal.TARGET_PERSON, "w2", timeout=3.0, track=True)
+        again = self.result()
+        self.assertNotEqual(again.status, LookAtResult.INVALID_GOAL, again.message)
+        self.assertIn("person 'w2'", again.message)
 
     def test_05_bad_goals_are_invalid_and_the_server_lives_on(self):
         cases = [

@@ -1,11 +1,11 @@
-"""Group target policies, face heights, and the shipped YAML configuration."""
+"""Group target policies, face heights, the person memory, and the shipped YAML configuration."""
 
 import math
 
 import pytest
 import yaml
 from conftest import CONFIG
-from gaze_control.targets import FaceHeights, group_target
+from gaze_control.targets import FaceHeights, PersonMemory, group_target
 from spring_common.people import Posture, TrackedPerson
 
 from gaze_control.config import GazeManagerNodeConfig, LookAtServerConfig
@@ -47,6 +47,7 @@ def test_shipped_yaml_loads_and_sets_every_field():
     assert server.task.tolerance_rad == pytest.approx(math.radians(1.0), abs=1e-3)
     assert server.controller.pan.kp == 4.0 and server.group_policy == "center"
     assert server.controller.horizon_s >= 1.0 / server.rate_hz
+    assert server.person_memory_s == 3.0
     manager = GazeManagerNodeConfig.from_params(
         yaml.safe_load((CONFIG / "gaze_manager.yaml").read_text()))
     assert manager.manager.eye_range_rad == pytest.approx(0.30)
@@ -62,6 +63,8 @@ def test_shipped_yaml_loads_and_sets_every_field():
     ({"settle_ticks": 0}, "settle_ticks"),
     ({"face_height": {"standing_m": 5.0}}, "face_height.*standing_m"),
     ({"drive_eyes": "yes"}, "drive_eyes"),
+    ({"person_memory_s": -1.0}, r"person_memory_s: -1.0 must be a finite number >= 0"),
+    ({"person_memory_s": "long"}, "person_memory_s: 'long'"),
 ])
 def test_bad_server_params_name_the_parameter(params, match):
     with pytest.raises(ValueError, match=match):
@@ -71,3 +74,22 @@ def test_bad_server_params_name_the_parameter(params, match):
 def test_bad_manager_params_name_the_parameter():
     with pytest.raises(ValueError, match="gaze_manager: follow_delay_s"):
         GazeManagerNodeConfig.from_params({"follow_delay_s": -1})
+
+
+def test_person_memory_recalls_the_last_place_within_memory_s():
+    memory = PersonMemory(3.0)
+    memory.see("p1", (1.0, 1.0, 1.6), now_s=10.0)
+    memory.see("p1", (2.0, 1.0, 1.6), now_s=11.0)  # the latest counts
+    memory.see("p2", (math.nan, 0.0, 1.6), now_s=11.0)  # never invented from bad data
+    assert memory.recall("p1", 13.5) == (2.0, 1.0, 1.6)
+    assert memory.recall("p1", 14.5) is None, "forgotten after memory_s"
+    assert memory.recall("p2", 11.0) is None and memory.recall("nobody", 11.0) is None
+    assert memory.recent(12.0) == ["p1"] and memory.recent(20.0) == []
+
+
+def test_no_memory_remembers_nobody_and_bad_memory_is_refused():
+    memory = PersonMemory(0.0)
+    memory.see("p1", (1.0, 1.0, 1.6), now_s=10.0)
+    assert memory.recall("p1", 10.1) is None
+    with pytest.raises(ValueError, match="person_memory_s: -2.0 must be"):
+        PersonMemory(-2.0)

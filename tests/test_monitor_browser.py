@@ -1,14 +1,17 @@
 """The monitoring page in a real browser (headless Chromium) against the running stack.
 
 Stack: the fake ARI in a small world where everyone is in the robot's view and p2 walks back and
-forth (src/interaction_manager/test/ros/monitor_world.yaml), the interaction manager with its
-social state and dialogue stand-in (no plan autostarted), and the monitor on a free port with a
+forth (src/interaction_manager/test/ros/monitor_world.yaml; fake_ari.launch includes robot.launch,
+which loads /robot/ownership), the gaze nodes, the interaction manager with its social state and
+dialogue stand-in (autonomous:=false, no plan autostarted), and the monitor on a free port with a
 known token. Chromium is Debian's, driven by Selenium through Debian's chromedriver.
 
-The page is checked for what a researcher relies on: robot and people drawn, live motion,
-starting and stopping a plan from the page, markup in an utterance shown as text, the token
-(overrides refused without it, bad arguments change nothing), and reconnection after the
-monitor restarts and after a reload. A screenshot goes to test_results/monitor/page.png.
+The page is checked for what a researcher relies on: the token asked for once (reads refused
+without it, taken from a #token= link and removed from the address bar), robot and people
+drawn, live motion, who commands each part, the autonomy line, starting and stopping a plan from
+the page, markup in an utterance shown as text, overrides (refused without the token, bad
+arguments change nothing), and reconnection after the monitor restarts and after a reload. A
+screenshot goes to test_results/monitor/page.png.
 """
 
 from __future__ import annotations
@@ -58,8 +61,9 @@ class Stack:
         self.port = _free_port()
         self.url = f"http://127.0.0.1:{self.port}/"
         self.robot = launch("spring_bringup", "fake_ari.launch", world_file=str(WORLD))
+        self.gaze = launch("gaze_control", "gaze.launch")
         self.manager = launch("interaction_manager", "interaction_manager.launch",
-                              autostart="[]", world_file=str(WORLD))
+                              autostart="[]", autonomous="false", world_file=str(WORLD))
         self.monitor = self.start_monitor()
 
     def start_monitor(self):  # noqa: ANN201
@@ -68,9 +72,12 @@ class Stack:
         wait_for(lambda: self.get("/api/health")[0] == 200, 60.0, "the monitor answering")
         return proc
 
-    def get(self, path: str) -> tuple[int, object]:
+    def get(self, path: str, token: str | None = TOKEN) -> tuple[int, object]:
+        req = urllib.request.Request(self.url.rstrip("/") + path)
+        if token:
+            req.add_header("X-Monitor-Token", token)
         try:
-            with urllib.request.urlopen(self.url.rstrip("/") + path, timeout=5) as r:
+            with urllib.request.urlopen(req, timeout=5) as r:
                 return r.status, json.loads(r.read())
         except urllib.error.HTTPError as e:
             return e.code, json.loads(e.read())
@@ -156,6 +163,26 @@ def drawn_people(driver) -> dict[str, tuple[float, float]]:  # noqa: ANN001
     return {pid: (x, y) for pid, x, y in rows}
 
 
+def test_page_asks_for_the_token_once(stack: Stack, browser) -> None:  # noqa: ANN001
+    """Opened without the token: nothing is read; a wrong one is refused; a #token= link signs
+    the tab in and leaves the address bar without it; a reload stays signed in."""
+    for path in ("/api/state", "/api/scene", "/api/conversation"):
+        assert stack.get(path, token=None)[0] == 401, path
+    until(browser, lambda d: d.execute_script("return document.body.dataset.token") == "needed",
+          "the page asking for the token")
+    assert text_of(browser, "conn") != "live" and not drawn_people(browser)
+    browser.find_element("id", "token").send_keys("guessed-token")
+    browser.find_element("css selector", "#token-form button").click()
+    until(browser, lambda d: d.execute_script("return document.body.dataset.token") == "refused",
+          "a wrong token refused")
+    assert not drawn_people(browser)
+    browser.get(f"{stack.url}#token={TOKEN}")
+    until(browser, lambda d: text_of(d, "conn") == "live", "the page live with the link's token")
+    assert "token" not in browser.current_url, browser.current_url
+    assert text_of(browser, "token-state") == "signed in"
+    assert not browser.find_element("id", "token-form").is_displayed()
+
+
 def test_page_shows_robot_and_the_people_of_the_world(stack: Stack, browser) -> None:  # noqa: ANN001
     from spring_common.world import load_world
 
@@ -188,6 +215,59 @@ def test_page_updates_as_a_person_walks(browser) -> None:  # noqa: ANN001
     until(browser, lambda d: abs(drawn_people(d)["p2"][1] - y0) > 0.5, "p2 drawn 0.5 m further")
 
 
+def ownership_rows(driver) -> dict[str, list[str]]:  # noqa: ANN001
+    return dict(driver.execute_script(
+        "return [...document.querySelectorAll('#ownership tbody tr')]"
+        ".map(r => [r.dataset.part, [...r.cells].map(c => c.textContent)])"))
+
+
+def claims_publishers() -> list[str]:
+    """The nodes publishing part claims (the master's view)."""
+    import rosgraph
+
+    publishers = dict(rosgraph.Master("/stack_test").getSystemState()[0])
+    return publishers.get("/robot/claims", [])
+
+
+def test_page_shows_who_commands_each_part(stack: Stack, browser) -> None:  # noqa: ANN001
+    import rospy
+
+    from spring_nvb_msgs.msg import PartClaim
+
+    rows = until(browser, lambda d: (r := ownership_rows(d)) and len(r) == 5 and r,
+                 "the ownership table with its 5 parts")
+    assert list(rows) == ["head", "eyes", "arm_left", "arm_right", "base"]
+    if "/gaze_manager" in claims_publishers():  # the gaze manager claims head and eyes
+        until(browser, lambda d: ownership_rows(d)["head"][1:3] == ["gaze_manager",
+                                                                      "/gaze_manager"],
+              "the gaze manager commanding the head")
+    # a claim of the arm, as the gesture server makes one, appears and goes with its claim
+    pub = rospy.Publisher("/robot/claims", PartClaim, queue_size=5, latch=True)
+    claim = PartClaim(role="gesture", node="/browser_test", parts=["arm_left"], activity="wave")
+
+    def arm(d) -> list[str]:  # noqa: ANN001
+        claim.header.stamp = rospy.Time.now()
+        pub.publish(claim)  # renewed, as its node does every second
+        return ownership_rows(d)["arm_left"]
+
+    until(browser, lambda d: arm(d) == ["arm_left", "gesture", "/browser_test", "wave", ""],
+          "the arm's claim in the table")
+    claim.parts = []
+    until(browser, lambda d: arm(d)[1] == "free", "the arm free again")
+    pub.unregister()
+
+
+def test_page_shows_autonomy_and_hold(stack: Stack, browser) -> None:  # noqa: ANN001
+    """The stack runs autonomous:=false: the page says so, as /api/autonomy does."""
+    until(browser, lambda d: d.find_element("id", "autonomy").get_attribute("data-autonomous")
+          == "false", "the autonomy line")
+    assert text_of(browser, "autonomy").startswith("manual (autonomous:=false)")
+    a = stack.get("/api/autonomy")[1]
+    assert a["known"] and a["autonomous"] is False, a
+    hold = text_of(browser, "hold")
+    assert hold == "not held" if not a["held"] else hold.startswith("held"), (hold, a)
+
+
 def test_overrides_need_the_token_and_bad_arguments_change_nothing(stack: Stack) -> None:
     before = stack.get("/api/planner")[1]["running"]
     assert stack.post("start_plan", {"plan": "idle"}, token=None)[0] == 401
@@ -202,10 +282,7 @@ def test_overrides_need_the_token_and_bad_arguments_change_nothing(stack: Stack)
 
 
 def test_start_and_stop_a_plan_from_the_page(stack: Stack, browser) -> None:  # noqa: ANN001
-    browser.find_element("id", "token").send_keys(TOKEN)
-    browser.find_element("css selector", "#token-form button").click()
-    until(browser, lambda d: d.find_element("id", "token-state").text == "overrides enabled",
-          "the token taken")
+    assert text_of(browser, "token-state") == "signed in"  # from the #token= link, once
     until(browser, click("#available li[data-plan=idle] button.start"), "idle's Start button")
     until(browser, lambda d: "start_plan: done" in text_of(d, "outcome"), "the start outcome")
     until(browser, lambda d: css(d, "#running li[data-plan=idle] .marking li.marked"),
@@ -264,4 +341,4 @@ def test_page_reconnects_after_a_restart_and_a_reload(stack: Stack, browser) -> 
     browser.refresh()
     until(browser, lambda d: text_of(d, "conn") == "live" and len(drawn_people(d)) == 4,
           "the page live after a reload")
-    assert text_of(browser, "token-state") == "overrides enabled"
+    assert text_of(browser, "token-state") == "signed in"  # sessionStorage: this tab's

@@ -5,7 +5,7 @@
 const SVGNS = "http://www.w3.org/2000/svg";
 const TOKEN_KEY = "spring-monitor-token";
 const view = { serverId: null, sections: {}, source: null, map: null, availableKey: null,
-               runningKey: null };
+               runningKey: null, attempt: 0 };
 
 // ---- small DOM helpers (text only) --------------------------------------------------------
 function el(tag, attrs = {}, text = null, ns = null) {
@@ -53,6 +53,7 @@ function showToken(state, message) {
 // First a JSON read with the token in its header: a 401 asks for the token (an EventSource
 // cannot tell why it failed); then the stream, with the token in its query (no headers there).
 async function connect() {
+  const attempt = ++view.attempt; // a later call (a new token, a retry) supersedes this one
   if (view.source) { view.source.close(); view.source = null; }
   if (!token()) {
     setConnected(false, "token needed");
@@ -66,6 +67,7 @@ async function connect() {
   } catch (err) {
     status = 0;
   }
+  if (attempt !== view.attempt) return;
   if (status === 401) {
     setToken("");
     setConnected(false, "token needed");
@@ -427,6 +429,10 @@ async function override(action, args) {
 window.addEventListener("DOMContentLoaded", () => {
   localStorage.removeItem(TOKEN_KEY); // kept there by earlier versions: now per tab only
   tokenFromHash();
+  // a #token= link opened in this tab while the page is shown changes the fragment only
+  window.addEventListener("hashchange", () => {
+    if (/(?:^#|&)token=/.test(location.hash)) { tokenFromHash(); connect(); }
+  });
   $("token-form").addEventListener("submit", (ev) => {
     ev.preventDefault();
     setToken($("token").value.trim());

@@ -237,10 +237,11 @@ def test_page_shows_who_commands_each_part(stack: Stack, browser) -> None:  # no
     rows = until(browser, lambda d: (r := ownership_rows(d)) and len(r) == 5 and r,
                  "the ownership table with its 5 parts")
     assert list(rows) == ["head", "eyes", "arm_left", "arm_right", "base"]
-    if "/gaze_manager" in claims_publishers():  # the gaze manager claims head and eyes
-        until(browser, lambda d: ownership_rows(d)["head"][1:3] == ["gaze_manager",
-                                                                      "/gaze_manager"],
-              "the gaze manager commanding the head")
+    # the gaze manager claims head and eyes while nothing ranked above it does
+    for part in ("head", "eyes"):
+        until(browser, lambda d, part=part: ownership_rows(d)[part][1:3]
+              == ["gaze_manager", "/gaze_manager"],
+              f"the gaze manager commanding the {part} (claims: {claims_publishers()})")
     # a claim of the arm, as the gesture server makes one, appears and goes with its claim
     pub = rospy.Publisher("/robot/claims", PartClaim, queue_size=5, latch=True)
     claim = PartClaim(role="gesture", node="/browser_test", parts=["arm_left"], activity="wave")

@@ -47,7 +47,7 @@ SERVER_OF = {"navigate.py": "/behaviour/navigate", "look_at.py": "/behaviour/loo
 def readme_session() -> list[str]:
     """The rosrun/rostopic lines of the README's example session, comments dropped."""
     text = (ROOT / "README.md").read_text()
-    block = text.split("Example session:", 1)[1].split("```bash", 1)[1].split("```", 1)[0]
+    block = text.split("Example session", 1)[1].split("```bash", 1)[1].split("```", 1)[0]
     lines = [shlex.split(line, comments=True) for line in block.splitlines()]
     return [shlex.join(words) for words in lines if words and words[0] in ("rosrun", "rostopic")]
 

@@ -8,9 +8,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import Any
 
+from spring_common.people import FaceHeights
+
 from gaze_control.control import ControllerConfig, PidGains
 from gaze_control.manager import ManagerConfig
-from gaze_control.targets import GROUP_POLICIES, FaceHeights
+from gaze_control.targets import GROUP_POLICIES
 from gaze_control.task import TaskConfig
 
 

@@ -18,31 +18,9 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
-from spring_common.people import Posture, TrackedPerson
+from spring_common.people import FaceHeights, TrackedPerson
 
 GROUP_POLICIES = ("center", "nearest", "speaking")
-
-
-@dataclass(frozen=True)
-class FaceHeights:
-    """Height of the face above the floor (m) by posture; ``other`` for the rest."""
-
-    standing_m: float = 1.6
-    sitting_m: float = 1.2
-    other_m: float = 1.4
-
-    def __post_init__(self) -> None:
-        for name in ("standing_m", "sitting_m", "other_m"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and 0.0 < value < 3.0):
-                raise ValueError(f"face_height.{name}: {value!r} must be in (0, 3) m")
-
-    def of(self, posture: Posture) -> float:
-        if posture == Posture.STANDING:
-            return self.standing_m
-        if posture == Posture.SITTING:
-            return self.sitting_m
-        return self.other_m
 
 
 def person_face(person: TrackedPerson, heights: FaceHeights) -> tuple[float, float, float]:

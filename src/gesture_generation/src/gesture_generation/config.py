@@ -7,8 +7,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any
 
+from spring_common.people import FaceHeights
+
 from gesture_generation.planning import TrackingTolerances
-from gesture_generation.targets import FaceHeights
 
 BUSY_POLICIES = ("preempt", "reject")
 PARTS = ("head", "eyes", "arm_left", "arm_right")  # of spring_common.ownership.PARTS
@@ -119,7 +120,7 @@ class GestureConfig:
         try:
             self.face_heights  # noqa: B018 - validates the values
         except (TypeError, ValueError) as err:
-            raise ValueError(f"parameter face_height: {err}") from None
+            raise ValueError(f"parameter {err}") from None
 
     @classmethod
     def from_params(cls, params: Mapping[str, Any]) -> GestureConfig:

@@ -363,7 +363,7 @@ def test_an_unknown_or_stale_person_is_an_invalid_goal_naming_the_tracked_ones()
         ({"face_height": {"standing_m": 1.6}}, "face_height="),
         (
             {"face_height": {"standing_m": 1.6, "sitting_m": 1.2, "other_m": -1.0}},
-            "face_height: other_m=-1.0",
+            "parameter face_height.other_m: -1.0",
         ),
         ({"person_stale_s": 0}, "person_stale_s=0"),
         ({"person_target_height_m": 1.2}, "unknown parameters"),

@@ -36,6 +36,30 @@ class Posture(IntEnum):
     LAYING = 4
 
 
+@dataclass(frozen=True)
+class FaceHeights:
+    """Height of a person's face above the floor (m) by posture; ``other_m`` for the rest.
+
+    Gaze and gestures aim at a person there, above the ground position of ``person_<id>``."""
+
+    standing_m: float = 1.6
+    sitting_m: float = 1.2
+    other_m: float = 1.4
+
+    def __post_init__(self) -> None:
+        for name in ("standing_m", "sitting_m", "other_m"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and 0.0 < value < 3.0):
+                raise ValueError(f"face_height.{name}: {value!r} must be in (0, 3) m")
+
+    def of(self, posture: Posture) -> float:
+        if posture == Posture.STANDING:
+            return self.standing_m
+        if posture == Posture.SITTING:
+            return self.sitting_m
+        return self.other_m
+
+
 class Engagement(IntEnum):
     """hri_msgs/EngagementLevel codes."""
 

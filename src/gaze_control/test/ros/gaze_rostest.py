@@ -309,19 +309,7 @@ class GazeOnFakeAri(unittest.TestCase):
         yaw = 13 * DEG  # past the follow threshold (8 deg), within the eye range (17 deg)
         target = np.array([2.5 * math.cos(yaw), 2.5 * math.sin(yaw), eye_z])
         n_states = len(self.manager_state.all())
-        msg = PointStamped()
-        msg.header.frame_id = "base_footprint"
-        msg.point.x, msg.point.y, msg.point.z = target
-
-        def eyes_on_target():
-            self.look_at_pub.publish(msg)
-            gaze = self.point_in_base("current_gaze_target")
-            eyes = self.point_in_base("sellion_link")
-            a, b = gaze - eyes, target - eyes
-            cos = a @ b / np.linalg.norm(a) / np.linalg.norm(b)
-            return math.acos(np.clip(cos, -1, 1)) < 2 * DEG
-
-        wait_for(eyes_on_target, T, "eyes on the /look_at target")
+        self.eyes_on(target)
         # the eyes got there while the head had not moved
         self.assertAlmostEqual(self.head()[0], head0[0], delta=0.5 * DEG)
         wait_for(lambda: self.head()[0] > head0[0] + 5 * DEG, T, "head following the eyes")

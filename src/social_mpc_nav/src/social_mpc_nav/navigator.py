@@ -122,6 +122,31 @@ class Command:
     phase: str = ""
 
 
+@dataclass
+class Progress:
+    """The progress watchdog's memory: the best distance to a target that may move.
+
+    An approach pose is chosen again as the people move (or as more of a group comes into
+    view), and may jump to the far side of a group: the distance to it then grows for a while
+    without the robot being stuck. So the best distance starts again from the current one when
+    the target moves by more than ``moved_m``; the time of the last progress is kept, and
+    getting ``gain_m`` closer to the new target counts as progress at once."""
+
+    gain_m: float = 0.1
+    moved_m: float = 0.3
+    best_m: float = math.inf
+    target: tuple[float, float] | None = None
+    t_s: float = 0.0
+
+    def update(self, target_xy: tuple[float, float], distance_m: float, now_s: float) -> float:
+        """Record one step; returns the time (s) since the last progress."""
+        if self.target is None or math.dist(target_xy, self.target) > self.moved_m:
+            self.target, self.best_m = tuple(target_xy), distance_m
+        if distance_m < self.best_m - self.gain_m:
+            self.best_m, self.t_s = distance_m, now_s
+        return now_s - self.t_s
+
+
 class Navigator:
     """One goal at a time; `start`, then `step` at the control rate until an outcome."""
 
@@ -149,8 +174,7 @@ class Navigator:
         self.rotating = False
         self.target_last_seen = 0.0
         self.target_state: PersonState | None = None
-        self.best_distance = math.inf
-        self.t_progress = 0.0
+        self.progress = Progress()
         self.t_stale = None
         self.last_problem: Problem | None = None  # the MPC's latest problem (for the maps)
 
@@ -166,7 +190,7 @@ class Navigator:
         if bad is not None:
             return bad
         self.goal = goal
-        self.t_start = self.t_progress = obs.t_s
+        self.t_start = self.progress.t_s = obs.t_s
         # a target known from memory only was last seen before the goal: count from then
         self.target_last_seen, self.target_state = self._last_sighting(goal, obs.t_s)
         if goal.target == Target.POSE or goal.mode == Mode.GUIDE:
@@ -285,9 +309,8 @@ class Navigator:
         self.final = final
         dist = self._distance(obs)
         # progress watchdog (not in FOLLOW, where the target may stand still next to us)
-        if dist < self.best_distance - 0.1:
-            self.best_distance, self.t_progress = dist, obs.t_s
-        elif goal.mode != Mode.FOLLOW and obs.t_s - self.t_progress > cfg.modes.stuck_timeout_s:
+        stuck_s = self.progress.update(final[:2], dist, obs.t_s)
+        if goal.mode != Mode.FOLLOW and stuck_s > cfg.modes.stuck_timeout_s:
             return self._end(Status.UNREACHABLE, f"no progress towards {self._target_name()} for "
                              f"{cfg.modes.stuck_timeout_s:.0f} s ({dist:.2f} m left)", dist)
         pos_err = math.hypot(final[0] - obs.robot[0], final[1] - obs.robot[1])
@@ -574,7 +597,7 @@ class Navigator:
             return v  # the person is ahead: nothing to wait for
         d = math.hypot(p.x - rx, p.y - ry)
         if d > self.cfg.modes.guide_wait_distance_m:
-            self.t_progress = obs.t_s
+            self.progress.t_s = obs.t_s  # waiting for the person is not being stuck
             return 0.0
         if d > self.cfg.modes.guide_slow_distance_m:
             return min(v, self.cfg.modes.guide_slow_factor * self.bounds.v_max)

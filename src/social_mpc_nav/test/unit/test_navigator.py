@@ -7,7 +7,15 @@ import math
 
 import pytest
 from social_mpc_nav.grid import Grid, obstacle_cost
-from social_mpc_nav.navigator import Goal, Mode, Navigator, Observation, Status, Target
+from social_mpc_nav.navigator import (
+    Goal,
+    Mode,
+    Navigator,
+    Observation,
+    Progress,
+    Status,
+    Target,
+)
 from social_mpc_nav.social import PersonState
 
 DT = 0.1
@@ -239,3 +247,17 @@ def test_non_finite_mpc_controls_stop_the_robot_and_fail_the_goal(config, bounds
     assert cmd.outcome is not None and cmd.outcome.status == Status.FAILED, cmd
     assert "non-finite" in cmd.outcome.message and "MPC" in cmd.outcome.message
     assert nav.goal is None and (nav.u_prev == 0.0).all()
+
+
+def test_progress_starts_again_when_the_target_jumps_but_not_when_the_robot_is_stuck():
+    """CI's README session: the approach pose of g1 moved to the far side of the group; the
+    distance to it never beat the best one to the old pose, and the join ended UNREACHABLE."""
+    watchdog = Progress(gain_m=0.1, moved_m=0.3)
+    assert watchdog.update((1.0, 0.0), 1.0, 0.0) == 0.0
+    assert watchdog.update((1.0, 0.0), 0.25, 4.0) == 0.0  # progress
+    assert watchdog.update((1.1, 0.0), 0.3, 6.0) == 2.0  # moved a little: no new reference
+    assert watchdog.update((3.0, 1.0), 2.5, 8.0) == 4.0  # jumped: farther, not progress yet
+    assert watchdog.update((3.0, 1.0), 2.3, 9.0) == 0.0  # closer to the new pose: progress
+    for t in range(10, 30):  # stuck in front of it
+        stuck = watchdog.update((3.0, 1.0), 2.3, float(t))
+    assert stuck == 20.0

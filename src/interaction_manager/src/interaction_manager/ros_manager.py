@@ -189,8 +189,9 @@ class ManagerNode:
                     f"plans: {sorted(self.library)}"
                 )
         self.places = self._places(config.world_file)
-        self.external = ExternalGoals(rospy.get_name(), config.external_hold_s)
-        self.behaviours = BehaviourController(behaviours_config, self.places, self.external)
+        self.behaviours = BehaviourController(
+            behaviours_config, self.places, ExternalGoals(rospy.get_name(), config.external_hold_s)
+        )
         self._autonomy: dict[str, Any] = {}
         self.manager = PlanManager(self.library, self.behaviours)
         self.manager.update_facts({"places": self.places})

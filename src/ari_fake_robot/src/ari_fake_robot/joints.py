@@ -36,6 +36,10 @@ class TrajectoryError(ValueError):
     """A trajectory goal that cannot be executed (the text says why)."""
 
 
+class StaleTrajectory(TrajectoryError):
+    """A trajectory stamped before the one being executed: it arrived late and is dropped."""
+
+
 @dataclass(frozen=True)
 class GoalReport:
     """What happened to an accepted goal: clamped positions, too-fast segments."""
@@ -79,6 +83,7 @@ class JointGroupSim:
         self.velocities = np.zeros(len(self.joint_names))
         self.tolerance = goal_tolerance_rad
         self._goal: _Goal | None = None
+        self._goal_stamp_s = -math.inf  # header stamp of the goal being executed
         self._index = {n: i for i, n in enumerate(self.joint_names)}
 
     # -- goals ---------------------------------------------------------------------------------
@@ -88,8 +93,15 @@ class JointGroupSim:
         """Validates and starts a trajectory; ``points`` are (time_from_start_s, positions).
 
         ``start_s`` is when time_from_start 0 is (the message's header stamp; now when None or
-        in the past). Raises TrajectoryError without changing the current motion.
+        in the past). Raises TrajectoryError without changing the current motion, and
+        StaleTrajectory for a ``start_s`` older than that of the goal being executed: two nodes'
+        commands travel on separate connections, so one sent before a hand-over may arrive
+        after the new owner's (the newer command wins, as the stamps say).
         """
+        if (start_s is not None and self._goal is not None
+                and start_s < self._goal_stamp_s - 1e-9):
+            raise StaleTrajectory(f"stamped {start_s:.3f} s, before the trajectory being "
+                                  f"executed ({self._goal_stamp_s:.3f} s): arrived late, dropped")
         names = list(joint_names)
         if not names:
             raise TrajectoryError("trajectory names no joints")
@@ -147,6 +159,7 @@ class JointGroupSim:
                 f"{self.joint_names[j]}: needs {speeds[:, j].max():.2f} rad/s, above its limit "
                 f"{self.max_velocity[j]:.2f} rad/s; executed at the limit (late)")
         self._goal = _Goal(t_s, all_times, table)
+        self._goal_stamp_s = -math.inf if start_s is None else start_s
         return GoalReport(tuple(warnings), float(all_times[-1]))
 
     def cancel(self) -> None:

@@ -31,7 +31,7 @@ from trajectory_msgs.msg import JointTrajectory
 from ari_fake_robot.base import BaseSim, BaseSimConfig, StaticClearance
 from ari_fake_robot.config import FakeAriConfig
 from ari_fake_robot.eyes import Eyes
-from ari_fake_robot.joints import JointGroupSim, TrajectoryError
+from ari_fake_robot.joints import JointGroupSim, StaleTrajectory, TrajectoryError
 from ari_fake_robot.local_grid import LocalGridSensor
 
 
@@ -180,6 +180,10 @@ class FakeAri:
             try:
                 report = self.groups[controller].set_goal(now, list(msg.joint_names), points,
                                                           start_s=stamp)
+            except StaleTrajectory as err:
+                caller = msg._connection_header.get("callerid", "?")
+                rospy.loginfo(f"fake ARI: /{controller}/command from {caller}: {err}")
+                return
             except TrajectoryError as err:
                 self.refuse(f"/{controller}/command: refused trajectory: {err}")
                 return

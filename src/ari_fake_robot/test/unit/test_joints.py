@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from ari_fake_robot.joints import JointGroupSim, TrajectoryError
+from ari_fake_robot.joints import JointGroupSim, StaleTrajectory, TrajectoryError
 from spring_common.robot_model import RobotModel
 
 BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
@@ -102,3 +102,17 @@ def test_malformed_goals_are_refused_and_leave_the_motion(head, names, points, m
         head.set_goal(0.0, names, points)
     run(head, 0.0, 1.2)
     assert head.position("head_1_joint") == pytest.approx(0.4)
+
+
+def test_a_command_stamped_before_the_executing_one_arrived_late_and_is_dropped(head):
+    """A gaze command sent just before the gaze manager yielded the head can arrive after the
+    gesture's trajectory (another connection): the older stamp loses, the gesture plays on."""
+    head.set_goal(10.0, ["head_2_joint"], [(1.0, [0.3])], start_s=10.0)  # the gesture's
+    with pytest.raises(StaleTrajectory, match="arrived late"):
+        head.set_goal(10.01, ["head_1_joint"], [(0.2, [0.5])], start_s=9.99)  # gaze, sent before
+    run(head, 10.0, 11.2)
+    assert head.position("head_2_joint") == pytest.approx(0.3, abs=1e-3)
+    assert head.position("head_1_joint") == pytest.approx(0.0, abs=1e-9)
+    head.set_goal(11.3, ["head_1_joint"], [(0.2, [0.5])], start_s=9.99)  # the gesture has ended
+    head.set_goal(11.31, ["head_1_joint"], [(0.2, [0.4])])  # unstamped: always taken
+    head.set_goal(11.32, ["head_1_joint"], [(0.2, [0.3])], start_s=5.0)  # and after it, any

@@ -65,7 +65,9 @@ class HeadCommander:
 
     def send(self, cmd: HeadCommand) -> None:
         msg = JointTrajectory()
-        msg.header.stamp = rospy.Time(0)  # start now (when received)
+        # start now; the stamp also orders it against another node's command that arrives later
+        # (the fake ARI drops a trajectory stamped before the one it executes)
+        msg.header.stamp = rospy.Time.now()
         msg.joint_names = [self.kin.pan.name, self.kin.tilt.name]
         point = JointTrajectoryPoint()
         point.positions = [cmd.pan, cmd.tilt]

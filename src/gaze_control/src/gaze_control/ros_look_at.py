@@ -14,8 +14,9 @@ While a gesture holds the head the server sends nothing to the head or the eyes,
 to ``yielded`` in its claim at once (claims' ``on_change``), and the goal keeps running: its
 feedback says ``held`` and ``held_by``, the task's lost timer and settling stand still, its
 timeout counts; afterwards it takes the head back and picks up its target.
-Every goal ends with a hold command (the head stops where it is; not while a gesture holds it)
-and a result whose ``status`` says why; SUCCEEDED goals are actionlib-succeeded, PREEMPTED ones
+Every goal ends with a hold command (the head stops where it is; not while a gesture holds it),
+the eyes pinned where they look now in the base frame (the gaze manager then follows the robot,
+not the old target), and a result whose ``status`` says why; SUCCEEDED goals are actionlib-succeeded, PREEMPTED ones
 preempted, the rest aborted.
 """
 
@@ -251,6 +252,18 @@ class LookAtServer:
             with self.claim.lock:
                 if head is not None and self.claim.may_command("head"):
                     self.commander.send(self.controller.hold(head))
+                if self.config.drive_eyes and self.claim.may_command("eyes"):
+                    self._pin_eyes()
+
+    def _pin_eyes(self) -> None:
+        """The eyes keep looking where they look now, in the base frame: once the goal is over
+        the gaze goes with the robot, rather than the gaze manager turning the head after the
+        old target (a point in map, a person's last face) as the robot drives on."""
+        try:
+            now = self._to_base(self.frames.gaze_target, (0.0, 0.0, 0.0))
+        except TargetUnavailable:
+            return
+        self._send_eyes(tuple(float(v) for v in now), self.frames.base)
 
     def _remembered(self, seen_at: SeenAt | None) -> np.ndarray | None:
         """Where the target was last seen, in the base frame now (the robot may have moved)."""

@@ -269,12 +269,12 @@ class BaseSim:
 
     def _collision(self, new_pose: Pose) -> str | None:
         """What the step to ``new_pose`` would hit, or None. Refused when the new pose overlaps
-        an obstacle and is not farther from it than the current pose."""
+        an obstacle deeper than the current pose does."""
         gap_new, what = self.clearance_at(new_pose[0], new_pose[1])
         if gap_new >= 0.0:
             return None
         gap_now, _ = self.clearance_at(self.pose[0], self.pose[1])
-        return what if gap_new < gap_now + 1e-9 else None
+        return what if gap_new < gap_now - 1e-9 else None  # turning in place keeps the gap
 
 
 def integrate_unicycle(pose: Sequence[float], v: float, w: float, dt_s: float) -> Pose:

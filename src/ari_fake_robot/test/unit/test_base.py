@@ -168,6 +168,11 @@ def test_collision_with_a_person_names_them(config):
         hits += base.advance_to(t)
     assert hits and hits[-1].obstacle == "p1"
     assert base.pose[0] == pytest.approx(1.5 - 0.25 - config.radius_m, abs=0.02)
+    # p1 steps closer, into the base's disc: the base may still turn in place (the gap stays)
+    x = base.pose[0]
+    base.set_people(np.array([[x + 0.4, 0.0]]), np.array([0.25]), ["p1"])
+    drive(base, 0.0, 1.0, 1.0, t0=t)
+    assert abs(base.pose[2]) > 0.5 and base.pose[0] == pytest.approx(x)
 
 
 def test_odometry_is_exact_without_noise_and_drifts_with_it(model, limits):

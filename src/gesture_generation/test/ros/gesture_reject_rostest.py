@@ -61,7 +61,8 @@ class RejectTest(unittest.TestCase):
             self.assertEqual(result.error_code, GestureResult.CONTROLLER_BUSY, result.message)
             self.assertIn("busy playing 'wave'", result.message)
         self.assertTrue(self.asked.wait_for_result(rospy.Duration(30.0)))
-        self.assertEqual(self.asked.get_result().error_code, GestureResult.SUCCEEDED)
+        result = self.asked.get_result()
+        self.assertEqual(result.error_code, GestureResult.SUCCEEDED, result.message)
 
 
 if __name__ == "__main__":

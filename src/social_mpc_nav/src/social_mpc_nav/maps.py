@@ -36,7 +36,6 @@ from social_mpc_nav.grid import Grid, distance_to_obstacles, obstacle_cost, resa
 from social_mpc_nav.social import PersonState, SocialParams
 
 DYNAMIC_CLEAR_M = 0.5  # cells of /slam/grid_map within this of a tracked person are theirs (m)
-STATIC_NEAR_M = 0.15  # local-grid cells this close to the static map are walls seen, not moving
 OCCUPIED = 50  # /slam/grid_map values from this up are occupied (nav_msgs/OccupancyGrid 0..100)
 
 MAP_NAMES = ("local_static_raw_map", "obstacle_map", "local_map", "local_static_cost_map",
@@ -94,13 +93,12 @@ def mpc_obstacles(static_cost: Grid, win_mask: Grid, dynamic: np.ndarray, margin
     waiting room), so they get about the reach of a tracked person's intimate space."""
     res = win_mask.resolution_m
     static = np.asarray(win_mask.data) > 0.5
-    cost = obstacle_cost(static | dynamic, res, margin_m)
     dyn_margin = margin_m if dynamic_margin_m is None else dynamic_margin_m
-    if dyn_margin > margin_m and dynamic.any():
-        # the local grid sees the walls too: only cells away from the static map are moving
-        moving = dynamic & (distance_to_obstacles(static, res) > STATIC_NEAR_M)
-        cost = np.maximum(cost, obstacle_cost(moving, res, dyn_margin))
-    cost = cost.astype(np.float32)
+    if dyn_margin == margin_m:
+        cost = obstacle_cost(static | dynamic, res, margin_m).astype(np.float32)
+    else:
+        cost = np.maximum(obstacle_cost(static, res, margin_m),
+                          obstacle_cost(dynamic, res, dyn_margin)).astype(np.float32)
     full = np.array(static_cost.data, np.float32, copy=True)
     res = static_cost.resolution_m
     r0 = int(round((win_mask.origin_y - static_cost.origin_y) / res))

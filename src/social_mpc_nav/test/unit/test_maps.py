@@ -113,11 +113,6 @@ def test_someone_the_camera_does_not_see_keeps_the_robot_farther_than_a_wall(
     assert plain.value(1.0 - 0.45, 0.0) == 0.0 < wide.value(1.0 - 0.45, 0.0)
     assert wide.value(1.0, 0.0) == pytest.approx(dyn_margin, abs=0.03)
     assert wide.value(-2.9, 0.0) == pytest.approx(plain.value(-2.9, 0.0))  # walls as before
-    wall = np.zeros(win.shape, bool)
-    r, c = win.world_to_cell(-2.95, 0.0)
-    wall[r, c] = True  # the local grid sees a wall: it keeps the static margin (CI nav_people)
-    seen = maps.mpc_obstacles(maps.static_obstacles(mask, margin), win, wall, margin, dyn_margin)
-    assert seen.value(-2.5, 0.0) == pytest.approx(plain.value(-2.5, 0.0))
 
 
 @pytest.mark.parametrize(("goal", "text"), [

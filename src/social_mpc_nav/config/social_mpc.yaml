@@ -13,8 +13,6 @@ mpc:
   lambda_u: 0.05            # lambda, weight of |u / u_max|^2 (1), default 0.05
   lambda_du: 0.2            # weight of |du / (a_max dt)|^2, smoothness (1), default 0.2
   inflation_m: 0.1          # obstacle margin r = base radius + inflation_m (m), default 0.1
-  dynamic_inflation_m: 0.3  # margin of /slam/grid_map's cells that are no tracked person (mostly people
-                            # out of the camera's view): base radius + this (m), default 0.3
   solver: fast              # fast (jitted projected gradient) | reference (SLSQP + jax), default fast
   fast_iterations: 25       # projected-gradient (Adam) iterations per start (1), default 25
   fast_learning_rate: 0.15  # step of the normalised controls (1), default 0.15

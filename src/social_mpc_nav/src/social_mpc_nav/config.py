@@ -55,7 +55,6 @@ class MpcParams:
     lambda_u: float = 0.05
     lambda_du: float = 0.2
     inflation_m: float = 0.1
-    dynamic_inflation_m: float = 0.3
     solver: str = "fast"
     fast_iterations: int = 25
     fast_learning_rate: float = 0.15
@@ -83,7 +82,7 @@ class MpcParams:
         _positive(self, "mpc", ("dt_s", "fast_learning_rate", "window_m", "social_grid_m"))
         _non_negative(self, "mpc", ("w_goal", "w_terminal", "w_heading", "lambda_obs",
                                     "lambda_soc", "lambda_u", "lambda_du", "inflation_m",
-                                    "dynamic_inflation_m", "window_recentre_m"))
+                                    "window_recentre_m"))
 
 
 @dataclass(frozen=True)

@@ -81,24 +81,13 @@ def dynamic_obstacles(local: Grid, local_pose: tuple[float, float, float], like:
     return occupied
 
 
-def mpc_obstacles(static_cost: Grid, win_mask: Grid, dynamic: np.ndarray, margin_m: float,
-                  dynamic_margin_m: float | None = None) -> Grid:
+def mpc_obstacles(static_cost: Grid, win_mask: Grid, dynamic: np.ndarray, margin_m: float
+                  ) -> Grid:
     """``F_obs`` for the MPC: of static and ``dynamic`` obstacles inside ``win_mask``'s window
     (both on its cells), the static cost elsewhere; on ``static_cost``'s cells (the window must
-    be aligned with them, as `map_window` cuts it).
-
-    ``dynamic_margin_m`` (default ``margin_m``): the margin of the dynamic cells. What is left of
-    them after the tracked people are removed is mostly people the camera does not see: with
-    the static margin alone the MPC grazed such a person (it ran into p7, out of view, in the
-    waiting room), so they get about the reach of a tracked person's intimate space."""
-    res = win_mask.resolution_m
-    static = np.asarray(win_mask.data) > 0.5
-    dyn_margin = margin_m if dynamic_margin_m is None else dynamic_margin_m
-    if dyn_margin == margin_m:
-        cost = obstacle_cost(static | dynamic, res, margin_m).astype(np.float32)
-    else:
-        cost = np.maximum(obstacle_cost(static, res, margin_m),
-                          obstacle_cost(dynamic, res, dyn_margin)).astype(np.float32)
+    be aligned with them, as `map_window` cuts it)."""
+    both = (np.asarray(win_mask.data) > 0.5) | dynamic
+    cost = obstacle_cost(both, win_mask.resolution_m, margin_m).astype(np.float32)
     full = np.array(static_cost.data, np.float32, copy=True)
     res = static_cost.resolution_m
     r0 = int(round((win_mask.origin_y - static_cost.origin_y) / res))

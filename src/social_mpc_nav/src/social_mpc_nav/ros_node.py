@@ -202,8 +202,7 @@ class SocialMpcNode:
         obs = self.observe()
         win_mask = maps.map_window(mask, robot[0], robot[1], self.cfg.mpc.window_m)
         dyn = self._dynamic(win_mask, robot, obs.people)
-        obstacles = maps.mpc_obstacles(static_cost, win_mask, dyn, self.margin_m,
-                                       self.bounds.radius_m + self.cfg.mpc.dynamic_inflation_m)
+        obstacles = maps.mpc_obstacles(static_cost, win_mask, dyn, self.margin_m)
         with self.lock:
             self.obstacles = obstacles
         self._publish_maps(robot, win_mask, dyn, obstacles, obs)

@@ -97,24 +97,6 @@ def test_outside_the_map_counts_as_an_obstacle(box_world, bounds, config):
     assert obstacles.shape == mask.shape
 
 
-def test_someone_the_camera_does_not_see_keeps_the_robot_farther_than_a_wall(
-        box_world, bounds, config):
-    """CI: the robot grazed p7, out of view, with the static margin alone (and got stuck on
-    them); an untracked body on the local grid gets the reach of an intimate space."""
-    mask = box_world(6.0, 6.0)
-    margin = bounds.radius_m + config.mpc.inflation_m
-    dyn_margin = bounds.radius_m + config.mpc.dynamic_inflation_m
-    win = maps.map_window(mask, 0.0, 0.0, config.mpc.window_m)
-    body = np.zeros(win.shape, bool)
-    r, c = win.world_to_cell(1.0, 0.0)
-    body[r, c] = True  # one cell of a body's surface at (1, 0)
-    plain = maps.mpc_obstacles(maps.static_obstacles(mask, margin), win, body, margin)
-    wide = maps.mpc_obstacles(maps.static_obstacles(mask, margin), win, body, margin, dyn_margin)
-    assert plain.value(1.0 - 0.45, 0.0) == 0.0 < wide.value(1.0 - 0.45, 0.0)
-    assert wide.value(1.0, 0.0) == pytest.approx(dyn_margin, abs=0.03)
-    assert wide.value(-2.9, 0.0) == pytest.approx(plain.value(-2.9, 0.0))  # walls as before
-
-
 @pytest.mark.parametrize(("goal", "text"), [
     (Goal(Target.GROUP, Mode.JOIN, "g1"), "join group 'g1'"),
     (Goal(Target.PERSON, Mode.GO_TO, "p1"), "join person 'p1'"),

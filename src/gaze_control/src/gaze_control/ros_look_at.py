@@ -16,8 +16,8 @@ feedback says ``held`` and ``held_by``, the task's lost timer and settling stand
 timeout counts; afterwards it takes the head back and picks up its target.
 Every goal ends with a hold command (the head stops where it is; not while a gesture holds it),
 the eyes pinned where they look now in the base frame (the gaze manager then follows the robot,
-not the old target), and a result whose ``status`` says why; SUCCEEDED goals are actionlib-succeeded, PREEMPTED ones
-preempted, the rest aborted.
+not the old target), and a result whose ``status`` says why; SUCCEEDED goals are
+actionlib-succeeded, PREEMPTED ones preempted, the rest aborted.
 """
 
 from __future__ import annotations

@@ -24,7 +24,7 @@ from hri_msgs.msg import (
     LiveSpeech,
 )
 
-# upstream hri_msgs 0.9.0 (../shared/ros-on-debian.md)
+# upstream hri_msgs 0.9.0 (see src/hri_msgs/README.md)
 MD5 = {IdsList: "84a63f55b5676f78b625e8a8bb809fe5", Group: "76be953e6ddf78f60b879c220d0a3c32",
        EngagementLevel: "98693df082bea7da40fa598b187373d9",
        BodyPosture: "52f95070a71954a985e0ab92dd4d4eb9",

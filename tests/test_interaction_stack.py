@@ -30,21 +30,26 @@ CANCELLED = (2, 8)  # PREEMPTED, RECALLED
 
 
 class Goals:
-    """The goals sent to the look_at and gesture servers (their /goal topics)."""
+    """The goals sent to the look_at and gesture servers (their /goal topics), and how the
+    look_at goals ended (for the failure messages)."""
 
     def __init__(self) -> None:
         import rospy
 
-        from spring_nvb_msgs.msg import GestureActionGoal, LookAtActionGoal
+        from spring_nvb_msgs.msg import GestureActionGoal, LookAtActionGoal, LookAtActionResult
 
         self.lock = threading.Lock()
         self.look_at: list = []
         self.gesture: list = []
+        self.look_at_ends: list[str] = []
         self.subs = [
             rospy.Subscriber("/behaviour/look_at/goal", LookAtActionGoal,
                              lambda m: self._add(self.look_at, m.goal), queue_size=20),
             rospy.Subscriber("/behaviour/gesture/goal", GestureActionGoal,
                              lambda m: self._add(self.gesture, m.goal), queue_size=20),
+            rospy.Subscriber("/behaviour/look_at/result", LookAtActionResult,
+                             lambda m: self._add(self.look_at_ends, m.result.message),
+                             queue_size=20),
         ]  # fmt: skip
 
     def _add(self, where: list, goal) -> None:  # noqa: ANN001
@@ -146,7 +151,9 @@ def test_approach_and_greet_completes(stack) -> None:  # noqa: ANN001
     see(manager, "p1")
     manager.start("approach_and_greet", target="p1", greeting=f'"{greeting}"', timeout_s=90.0)
     p = manager.wait_ended("approach_and_greet", 150.0)
-    assert (p.state, p.message) == ("succeeded", "reached done"), p.message
+    with goals.lock:
+        head = goals.look_at_ends[-6:]
+    assert (p.state, p.message) == ("succeeded", "reached done"), f"{p.message}; look_at: {head}"
     said = wait_for(lambda: manager.said(greeting), 10.0, "the greeting on robot_speech")
     assert said[0].addressee == "p1" and said[0].wav_path.endswith(".wav")
     with goals.lock:

@@ -6,8 +6,8 @@ arguments:
   greeting: "Hello! I am ARI. How can I help you?"   # what the robot says
   timeout_s: 60.0                    # navigation timeout (s)
   face_height_m: 1.5                 # where to look for the face of someone out of view (m)
-places: [start, with_person, tracking, near, to_look, look_again, to_wave, look_done, wave_done,
-         done, failed, lost]
+places: [start, with_person, approaching, tracking, track_lost, near, to_look, look_again, to_wave,
+         look_done, wave_done, done, failed, lost]
 initial_marking: {start: 1}
 terminal: {done: succeeded, failed: failed, lost: failed}
 transitions:
@@ -19,7 +19,7 @@ transitions:
   - name: approach
     inputs: [start]
     guard: "present(target)"
-    outputs: [with_person, tracking]
+    outputs: [with_person, approaching, tracking]
     action: {kind: navigate, target_type: person, target_id: "${target}", mode: join,
              timeout: "${timeout_s}"}
     outcomes: {succeeded: near, failed: failed}
@@ -29,11 +29,20 @@ transitions:
     inputs: [tracking]
     action: {kind: look_at, target_type: person, target_id: "${target}", track: true,
              timeout: "${timeout_s}"}
-    outcomes: {succeeded: [], failed: []}
+    outcomes: {succeeded: [], failed: [track_lost]}
     explain: "following person ${target} with the head while approaching"
+  # The robot can turn faster than the head: the person falls out of view and the tracking ends.
+  # Look for them again (the server starts where they were last seen) while they count as
+  # present, or the social state would soon call them gone.
+  - name: track_again
+    inputs: [track_lost, approaching]
+    guard: "present(target)"
+    after_s: 0.5
+    outputs: [tracking, approaching]
+    explain: "person ${target} out of the head's view: following them again"
   # Fork: look at the person and wave at the same time (both best effort), join to greet.
   - name: face_person
-    inputs: [near]
+    inputs: [near, approaching]
     outputs: [to_look, to_wave]
     cancel: [track]
     explain: "near person ${target} (${distance(target)} m): looking and waving"

@@ -7,7 +7,7 @@ arguments:
   timeout_s: 60.0                    # navigation timeout (s)
   gone_s: 15.0                       # the group out of sight this long while joining: gone (s);
                                      # as long as navigation looks for it (3 memory_s)
-places: [start, joining, unsure, tracking, joined, looked, done, failed, nav_failed]
+places: [start, joining, unsure, tracking, track_lost, joined, looked, done, failed, nav_failed]
 initial_marking: {start: 1}
 terminal: {done: succeeded, failed: failed}
 transitions:
@@ -43,8 +43,15 @@ transitions:
     inputs: [tracking]
     action: {kind: look_at, target_type: group, target_id: "${group}", track: true,
              timeout: "${timeout_s}"}
-    outcomes: {succeeded: [], failed: []}
+    outcomes: {succeeded: [], failed: [track_lost]}
     explain: "following group ${group} with the head while joining"
+  # The robot can turn faster than the head: the group falls out of view and the tracking ends.
+  - name: track_again
+    inputs: [track_lost, joining]
+    guard: "len(members(group)) > 0"
+    after_s: 0.5
+    outputs: [tracking, joining]
+    explain: "group ${group} out of the head's view: following them again"
   - name: look_at_group
     inputs: [joined, joining]
     cancel: [track]

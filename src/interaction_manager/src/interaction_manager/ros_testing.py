@@ -55,6 +55,9 @@ class ManagerClient:
             ),
             rospy.Subscriber(f"{NS}/social_state", SocialState, self._on_social, queue_size=5),
         ]
+        # a loaded machine connects subscribers late: a test must not read "no odometry" as
+        # "the robot is fast" (speed() is inf until then)
+        wait_for(lambda: self.odom is not None, timeout_s, "odometry on /odom")
 
     def close(self) -> None:
         for sub in self._subs:

@@ -62,6 +62,41 @@ def test_approach_and_greet_runs_look_and_wave_concurrently(library):
     assert w.state("approach_and_greet") == "succeeded"
 
 
+def test_approach_follows_the_person_again_when_the_head_loses_them(library):
+    w = World(library, auto={"say": "succeeded"})
+    w.people(p7=person(1.2))
+    w.m.start("approach_and_greet", {"target": "p7"}, now=0.0)
+    w.step()
+    w.stub.finish("look_at", "target_lost")  # the robot turned faster than the head
+    w.step(n=3)
+    assert w.stub.kinds() == ["navigate", "look_at"]  # not at once: after 0.5 s
+    w.step(n=5)
+    again = w.stub.started[-1]
+    assert len(w.stub.started) == 3
+    assert (again.kind, again.params["target_id"], again.params["track"]) == ("look_at", "p7", True)
+    assert "person p7 out of the head's view: following them again" in [
+        h.explanation for h in w.m.runs["approach_and_greet"].history
+    ]
+    w.stub.finish("navigate")
+    w.step()
+    assert w.stub.cancelled == [again.request_id]  # near: the tracking gives way to the look
+    w.step(n=10)  # and is not started again
+    assert [r.params.get("track") for r in w.stub.started if r.kind == "look_at"] == [
+        True, True, None
+    ]
+
+
+def test_approach_does_not_follow_a_person_who_is_gone(library):
+    w = World(library)
+    w.people(p7=person(1.2))
+    w.m.start("approach_and_greet", {"target": "p7"}, now=0.0)
+    w.step()
+    w.people()  # no longer in the social state
+    w.stub.finish("look_at", "invalid")
+    w.step(n=10)
+    assert w.stub.kinds() == ["navigate", "look_at"]
+
+
 def test_approach_looks_where_the_person_was_seen_when_they_are_out_of_view(library):
     w = World(library, auto={"say": "succeeded"})
     w.people(p7={**person(1.2), "x": 3.0, "y": -1.0})
@@ -134,6 +169,22 @@ def test_join_group(library):
     w.step()
     assert w.stub.kinds() == ["navigate", "look_at", "look_at", "say"]
     assert w.state("join_group") == "succeeded"
+
+
+def test_join_group_follows_the_group_again_when_the_head_loses_it(library):
+    w = World(library, auto={"say": "succeeded"})
+    w.people(p2=person(2.0, group="g1"), p3=person(2.5, group="g1"))
+    w.m.start("join_group", {"group": "g1"}, now=0.0)
+    w.step()
+    w.stub.finish("look_at", "target_lost")
+    w.step(n=8)
+    again = w.stub.started[-1]
+    assert len(w.stub.started) == 3
+    assert (again.kind, again.params["target_id"], again.params["track"]) == ("look_at", "g1", True)
+    w.people()  # the group out of view: not followed again while it is not seen
+    w.stub.finish("look_at", "target_lost")
+    w.step(n=10)
+    assert w.stub.kinds() == ["navigate", "look_at", "look_at"]
 
 
 def test_join_group_tries_the_approach_twice(library):

@@ -154,6 +154,7 @@ def main() -> int:
     try:
         import rosgraph
         import rospy
+        from spring_common.ros_node import init_node
 
         deadline = time.monotonic() + 30
         while not rosgraph.is_master_online() and time.monotonic() < deadline:
@@ -161,7 +162,7 @@ def main() -> int:
         if stack.poll() is not None or not rosgraph.is_master_online():
             steps.append(("start the stack", [f"roslaunch did not come up; see {log_path}"]))
             return report(steps, started, world)
-        rospy.init_node("spring_demo", disable_signals=True)
+        init_node("spring_demo", disable_signals=True)
         url = monitor_url(rospy)
         if url:
             print(f"[demo] monitor: {url}  overrides token: {token}  (or open {url}#token={token})")

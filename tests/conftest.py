@@ -44,16 +44,24 @@ def roscore() -> Iterator[str]:
 
 
 @pytest.fixture(scope="session")
-def ros_node(roscore: str) -> str:
-    """This test process as a ROS node."""
+def subscription_repair(roscore: str):  # noqa: ANN201 - spring_common.ros_node.SubscriptionRepair
+    """This test process as a ROS node, started as the workspace's nodes are (init_node)."""
+    from spring_common.ros_node import init_node
+
+    return init_node("stack_test", anonymous=True, disable_signals=True)
+
+
+@pytest.fixture(scope="session")
+def ros_node(subscription_repair) -> str:  # noqa: ANN001
+    """This test process as a ROS node: its name."""
     import rospy
 
-    rospy.init_node("stack_test", anonymous=True, disable_signals=True)
     return rospy.get_name()
 
 
 @pytest.fixture(scope="module")
-def launch(roscore: str) -> Iterator[Callable[..., subprocess.Popen]]:
+def launch(roscore: str, request: pytest.FixtureRequest
+           ) -> Iterator[Callable[..., subprocess.Popen]]:
     """``launch(pkg, file, **args)`` starts a roslaunch; all are stopped when the module ends."""
     started: list[subprocess.Popen] = []
     log_dir = os.path.join(os.environ["ROS_HOME"], "stack_tests")
@@ -61,7 +69,8 @@ def launch(roscore: str) -> Iterator[Callable[..., subprocess.Popen]]:
 
     def start(package: str, launch_file: str, **args: str) -> subprocess.Popen:
         cmd = ["roslaunch", "--wait", package, launch_file, *(f"{k}:={v}" for k, v in args.items())]
-        log = open(os.path.join(log_dir, f"{launch_file}.{len(started)}.log"), "w")  # noqa: SIM115
+        name = f"{request.module.__name__}.{launch_file}.{len(started)}.log"
+        log = open(os.path.join(log_dir, name), "w")  # noqa: SIM115
         proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         started.append(proc)
         return proc

@@ -18,6 +18,7 @@ import actionlib
 import rospy
 from actionlib_msgs.msg import GoalID
 from sensor_msgs.msg import JointState
+from spring_common.ros_node import init_node
 from trajectory_msgs.msg import JointTrajectory
 
 from spring_nvb_msgs.msg import (
@@ -53,7 +54,7 @@ def sender(msg) -> str:
 
 
 def main() -> None:
-    rospy.init_node("stack_recorder", anonymous=True)
+    init_node("stack_recorder", anonymous=True)
     rec = Recorder(sys.argv[1])
 
     def on_head(msg: JointTrajectory) -> None:

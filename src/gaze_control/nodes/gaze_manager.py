@@ -6,13 +6,14 @@ import rospy
 import tf2_ros
 from gaze_control.geometry import HeadKinematics
 from gaze_control.ros_gaze_manager import GazeManagerNode
+from spring_common.ros_node import init_node
 from spring_common.ros_robot import load_frames, load_robot_model
 
 from gaze_control.config import GazeManagerNodeConfig
 
 
 def main() -> None:
-    rospy.init_node("gaze_manager")
+    init_node("gaze_manager")
     config = GazeManagerNodeConfig.from_params(rospy.get_param("~", {}))
     frames = load_frames()
     kin = HeadKinematics.from_links(load_robot_model(), frames.base, frames.head_pan,

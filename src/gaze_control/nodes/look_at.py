@@ -14,6 +14,7 @@ import sys
 
 import rospy
 from spring_common.ros_cli import run_goal
+from spring_common.ros_node import init_node
 
 from spring_nvb_msgs.msg import LookAtAction, LookAtGoal, LookAtResult
 
@@ -48,7 +49,7 @@ def make_goal(args: argparse.Namespace) -> LookAtGoal:
 
 def main() -> int:
     args = parse(rospy.myargv(sys.argv)[1:])
-    rospy.init_node("look_at_cli", anonymous=True, disable_signals=True)
+    init_node("look_at_cli", anonymous=True, disable_signals=True)
 
     def feedback(fb) -> None:
         print(f"feedback: pan error {math.degrees(fb.pan_error):+6.1f} deg, "

@@ -6,6 +6,7 @@ import rospy
 import tf2_ros
 from gaze_control.geometry import HeadKinematics
 from gaze_control.ros_look_at import LookAtServer
+from spring_common.ros_node import init_node
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_frames, load_robot_model
 
@@ -13,7 +14,7 @@ from gaze_control.config import LookAtServerConfig
 
 
 def main() -> None:
-    rospy.init_node("look_at_server")
+    init_node("look_at_server")
     config = LookAtServerConfig.from_params(rospy.get_param("~", {}))
     frames = load_frames()
     kin = HeadKinematics.from_links(load_robot_model(), frames.base, frames.head_pan,

@@ -14,6 +14,7 @@ import sys
 import actionlib
 import rospy
 from geometry_msgs.msg import PointStamped
+from spring_common.ros_node import init_node
 
 from spring_nvb_msgs.msg import GestureAction, GestureGoal
 
@@ -44,7 +45,7 @@ def main() -> int:
     parser.add_argument("--list", action="store_true", help="list the motions and exit")
     parser.add_argument("--motions-param", default="/play_motion/motions")
     args = parser.parse_args(rospy.myargv()[1:])
-    rospy.init_node("gesture_cli", anonymous=True, disable_signals=True)
+    init_node("gesture_cli", anonymous=True, disable_signals=True)
     if args.list:
         motions = rospy.get_param(args.motions_param, {})
         for name in sorted(motions):

@@ -4,6 +4,7 @@
 import rospy
 import tf2_ros
 from gesture_generation.ros_server import GestureServer
+from spring_common.ros_node import init_node
 from spring_common.ros_ownership import PartClaims
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_frames, load_robot_model
@@ -12,7 +13,7 @@ from gesture_generation.config import GestureConfig
 
 
 def main() -> None:
-    rospy.init_node("gesture_server")
+    init_node("gesture_server")
     config = GestureConfig.from_params(rospy.get_param("~", {}))
     frames = load_frames()
     tf_buffer = tf2_ros.Buffer()

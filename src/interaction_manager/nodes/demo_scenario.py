@@ -19,6 +19,7 @@ import time
 
 import rospy
 from interaction_manager.scenario import ScenarioTracker, expected_steps
+from spring_common.ros_node import init_node
 from spring_common.world import load_world
 
 from spring_nvb_msgs.msg import InteractionState, PlanStatusArray, SocialState
@@ -37,7 +38,7 @@ def main() -> int:
         help="give up after this long (default: last event time + 90 s)",
     )
     args = parser.parse_args(rospy.myargv()[1:])
-    rospy.init_node("demo_scenario", disable_signals=True)
+    init_node("demo_scenario", disable_signals=True)
     world_file = rospy.get_param("/world_file", "")
     if not world_file:
         print("[scenario] no /world_file parameter: is the stack running?", file=sys.stderr)

@@ -4,9 +4,10 @@
 import rospy
 from interaction_manager.ros_behaviours import BehaviourConfig
 from interaction_manager.ros_manager import ManagerConfig, ManagerNode
+from spring_common.ros_node import init_node
 
 if __name__ == "__main__":
-    rospy.init_node("interaction_manager")
+    init_node("interaction_manager")
     params = rospy.get_param("~")
     if not params.get("world_file"):
         params["world_file"] = rospy.get_param("/world_file", "")

@@ -11,10 +11,11 @@ import sys
 import rospy
 from interaction_manager.monitor.config import MonitorConfig
 from interaction_manager.monitor.ros_monitor import MonitorNode
+from spring_common.ros_node import init_node
 
 
 def main() -> None:
-    rospy.init_node("monitor")
+    init_node("monitor")
     params = rospy.get_param("~", {})
     params.pop("url", None)  # our own output, left by a previous run: not a setting
     if params.get("token"):

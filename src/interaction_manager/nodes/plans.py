@@ -15,6 +15,7 @@ import argparse
 import sys
 
 import rospy
+from spring_common.ros_node import init_node
 
 from spring_nvb_msgs.srv import GetPlanStatus, ListPlans, SendToPlan, StartPlan, StopPlan
 
@@ -68,7 +69,7 @@ def main() -> int:
     send.add_argument("--event", default="", help="event name")
     send.add_argument("--data", nargs="*", default=[], metavar="key=value", help="event payload")
     a = parser.parse_args(rospy.myargv()[1:])
-    rospy.init_node("plans_cli", anonymous=True, disable_signals=True)
+    init_node("plans_cli", anonymous=True, disable_signals=True)
     if a.cmd == "list":
         r = call("list_plans", ListPlans)
         for name, desc, args, missing in zip(

@@ -17,6 +17,7 @@ import sys
 
 import rospy
 from spring_common.ros_cli import run_goal
+from spring_common.ros_node import init_node
 
 from spring_nvb_msgs.msg import NavigateAction, NavigateGoal, NavigateResult
 
@@ -68,7 +69,7 @@ def make_goal(args: argparse.Namespace) -> NavigateGoal:
 
 def main() -> int:
     args = parse(rospy.myargv(sys.argv)[1:])
-    rospy.init_node("navigate_cli", anonymous=True, disable_signals=True)
+    init_node("navigate_cli", anonymous=True, disable_signals=True)
 
     def feedback(fb) -> None:
         p = fb.robot_pose

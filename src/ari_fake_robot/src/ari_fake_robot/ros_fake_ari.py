@@ -22,6 +22,7 @@ from geometry_msgs.msg import PointStamped, TransformStamped, Twist
 from nav_msgs.msg import MapMetaData, OccupancyGrid, Odometry
 from sensor_msgs.msg import JointState
 from spring_common.robot_model import Frames, RobotModel
+from spring_common.ros_node import init_node
 from spring_common.ros_robot import load_base_limits, load_frames, load_robot_model
 from spring_common.ros_tf import TF_ERRORS, apply_transform
 from spring_common.world import World, load_world
@@ -360,7 +361,7 @@ class FakeAri:
 
 def main() -> None:
     """Node entry: read parameters, load the world and the robot, build, spin."""
-    rospy.init_node("fake_ari")
+    init_node("fake_ari")
     try:
         config = FakeAriConfig.from_params(rospy.get_param("~", {}))
         world = load_world(config.world_file)

@@ -21,6 +21,7 @@ from geometry_msgs.msg import Point, PointStamped, Twist, Vector3
 from nav_msgs.msg import OccupancyGrid, Odometry
 from sensor_msgs.msg import JointState
 from spring_common.robot_model import BaseLimits, RobotModel
+from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -56,7 +57,7 @@ class Recorder:
 class FakeAriTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node("fake_ari_rostest")
+        init_node("fake_ari_rostest")
         cls.model = RobotModel.from_urdf(rospy.get_param("/robot_description"))
         cls.limits = BaseLimits.from_params(rospy.get_param("/mobile_base_controller"))
         cls.odom = Recorder("/odom", Odometry)

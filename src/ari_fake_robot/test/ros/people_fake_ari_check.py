@@ -8,6 +8,7 @@ import unittest
 import rospy
 import rostest
 import tf2_ros
+from spring_common.ros_node import init_node
 from spring_common.ros_people import PeopleListener
 from spring_common.testing import wait_for
 from spring_common.world import load_world
@@ -55,5 +56,5 @@ class TestPeopleInFakeAri(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rospy.init_node("people_fake_ari_check")
+    init_node("people_fake_ari_check")
     rostest.rosrun("ari_fake_robot", "people_in_fake_ari", TestPeopleInFakeAri)

@@ -10,6 +10,7 @@ import rospy
 import rostest
 import tf2_ros
 from spring_common.people import Engagement, Posture
+from spring_common.ros_node import init_node
 from spring_common.ros_people import PeopleListener
 from spring_common.testing import wait_for
 from std_msgs.msg import Bool, Float32, String
@@ -243,5 +244,5 @@ class TestPeople(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rospy.init_node("people_rostest")
+    init_node("people_rostest")
     rostest.rosrun("ari_fake_robot", "people_ros4hri", TestPeople)

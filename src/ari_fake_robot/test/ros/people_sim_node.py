@@ -13,11 +13,12 @@ from ari_fake_robot.people_params import PeopleConfig
 from ari_fake_robot.people_sim import PeopleSimulation
 from ari_fake_robot.perception import Perception
 from ari_fake_robot.ros_people_publisher import PeoplePublisher
+from spring_common.ros_node import init_node
 from spring_common.world import load_world
 
 
 def main() -> None:
-    rospy.init_node("people_sim")
+    init_node("people_sim")
     world = load_world(rospy.get_param("~world"))
     cfg = PeopleConfig.from_params(rospy.get_param("~people", {}))
     camera = [float(v) for v in rospy.get_param("~camera_pose", [0.0, 0.0, 0.0])]

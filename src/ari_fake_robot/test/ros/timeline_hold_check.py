@@ -8,6 +8,7 @@ import unittest
 import rospy
 import rostest
 import tf2_ros
+from spring_common.ros_node import init_node
 from spring_common.ros_people import PeopleListener
 from spring_common.testing import wait_for
 from spring_common.world import load_world
@@ -41,5 +42,5 @@ class TestTimelineHold(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rospy.init_node("timeline_hold_check")
+    init_node("timeline_hold_check")
     rostest.rosrun("ari_fake_robot", "timeline_hold", TestTimelineHold)

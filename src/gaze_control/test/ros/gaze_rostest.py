@@ -24,6 +24,7 @@ from gaze_control.geometry import HeadKinematics
 from geometry_msgs.msg import PointStamped, Twist
 from sensor_msgs.msg import JointState
 from spring_common.robot_model import RobotModel
+from spring_common.ros_node import init_node
 from spring_common.ros_tf import apply_transform
 from spring_common.testing import wait_for
 from std_msgs.msg import String
@@ -70,7 +71,7 @@ class Recorder:
 class GazeOnFakeAri(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node("gaze_rostest")
+        init_node("gaze_rostest")
         cls.model = RobotModel.from_urdf(rospy.get_param("/robot_description"))
         cls.kin = HeadKinematics(cls.model)
         cls.tf = tf2_ros.Buffer()

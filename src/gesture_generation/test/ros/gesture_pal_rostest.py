@@ -18,6 +18,7 @@ import rospy
 import yaml
 from actionlib_msgs.msg import GoalStatus
 from gesture_generation.ros_testing import Recorder, rosrun
+from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 
 from spring_nvb_msgs.msg import (
@@ -50,7 +51,7 @@ PAL_MOTIONS = pal_motions_path()
 class PalMotionsTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
-        rospy.init_node("gesture_pal_rostest")
+        init_node("gesture_pal_rostest")
         if not PAL_MOTIONS.is_file():
             return  # each test skips (setUp), naming the path
         doc = yaml.safe_load(PAL_MOTIONS.read_text())

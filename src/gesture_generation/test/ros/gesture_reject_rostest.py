@@ -11,6 +11,7 @@ import actionlib
 import rospy
 from actionlib_msgs.msg import GoalStatus
 from gesture_generation.ros_testing import ClaimsRecorder, Recorder, rosrun
+from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 
 from spring_nvb_msgs.msg import GestureAction, GestureGoal, GestureResult
@@ -23,7 +24,7 @@ INTERRUPTED = (
 class RejectTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
-        rospy.init_node("gesture_reject_rostest")
+        init_node("gesture_reject_rostest")
         cls.rec = Recorder()
         cls.claims = ClaimsRecorder()
         cls.idle = actionlib.SimpleActionClient("/behaviour/gesture", GestureAction)

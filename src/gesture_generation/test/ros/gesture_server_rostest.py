@@ -19,6 +19,7 @@ from geometry_msgs.msg import PointStamped
 from gesture_generation.ros_testing import ClaimsRecorder, Recorder, StandIn, rosrun
 from rosgraph_msgs.msg import Log
 from spring_common.robot_model import RobotModel
+from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -38,7 +39,7 @@ PERSON = "p1"  # gesture_room.yaml: ahead-left, about 38 deg
 class GestureServerTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
-        rospy.init_node("gesture_server_rostest")
+        init_node("gesture_server_rostest")
         cls.rec = Recorder()
         cls.client = actionlib.SimpleActionClient("/behaviour/gesture", GestureAction)
         assert cls.client.wait_for_server(rospy.Duration(60.0)), "no /behaviour/gesture"

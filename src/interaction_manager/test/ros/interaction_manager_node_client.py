@@ -15,6 +15,7 @@ import rospy
 import rostest
 import tf2_ros
 from geometry_msgs.msg import TransformStamped, Twist
+from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 from std_msgs.msg import String
 
@@ -131,7 +132,7 @@ class TestInteractionManagerNode(unittest.TestCase):
 
     @classmethod
     def setUpClass(cls) -> None:
-        rospy.init_node("interaction_manager_node_client")
+        init_node("interaction_manager_node_client")
         cls.scene = Scene()
         for name in ("list_plans", "start_plan", "stop_plan", "get_status", "send"):
             rospy.wait_for_service(f"{NS}/{name}", timeout=30.0)

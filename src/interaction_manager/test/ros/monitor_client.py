@@ -28,6 +28,7 @@ import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import OccupancyGrid
 from rosgraph_msgs.msg import Log
+from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 from std_msgs.msg import String
 
@@ -90,7 +91,7 @@ class World:
 class TestMonitorNode(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
-        rospy.init_node("monitor_client")
+        init_node("monitor_client")
         cls.world = World()
         cls.url = wait_for(lambda: rospy.get_param("/monitor/url", ""), 30.0, "/monitor/url")
         wait_for(lambda: cls.get("/api/health")[0] == 200, 10.0, "the monitor answering")

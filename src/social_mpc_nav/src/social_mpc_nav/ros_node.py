@@ -25,6 +25,7 @@ from geometry_msgs.msg import Pose2D, PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Path
 from spring_common.people import Posture
 from spring_common.ros_action import end_goal
+from spring_common.ros_node import init_node
 from spring_common.ros_ownership import PartClaims
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_base_limits, load_frames, load_robot_model
@@ -385,7 +386,7 @@ class SocialMpcNode:
 
 
 def main() -> None:
-    rospy.init_node("social_mpc")
+    init_node("social_mpc")
     try:
         SocialMpcNode()
     except (ValueError, RuntimeError) as err:

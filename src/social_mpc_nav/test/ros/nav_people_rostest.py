@@ -15,6 +15,7 @@ import rostest
 from geometry_msgs.msg import Pose2D
 from social_mpc_nav.ros_testing import Nav, Trace, wait_tracked
 from spring_common.robot_model import RobotModel
+from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 
 from spring_nvb_msgs.msg import NavigateAction, NavigateGoal, NavigateResult
@@ -25,7 +26,7 @@ INTIMATE_M = 0.45
 class NavPeople(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node("nav_people_rostest")
+        init_node("nav_people_rostest")
         cls.radius = RobotModel.from_urdf(rospy.get_param("/robot_description")).base_radius_m
         cls.params = rospy.get_param("/social_mpc")
         cls.trace = Trace()

@@ -18,6 +18,7 @@ import tf2_ros
 from geometry_msgs.msg import TransformStamped, Twist
 from nav_msgs.msg import OccupancyGrid
 from social_mpc_nav.ros_testing import Nav
+from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 
 from spring_nvb_msgs.msg import NavigateResult
@@ -78,7 +79,7 @@ def room_map() -> OccupancyGrid:
 class NavStale(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node("nav_stale_rostest")
+        init_node("nav_stale_rostest")
         cls.base = FakeBase()
         cls.map_pub = rospy.Publisher("/map", OccupancyGrid, queue_size=1, latch=True)
         cls.nav = Nav(timeout_s=90.0)

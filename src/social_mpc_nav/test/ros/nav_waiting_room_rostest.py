@@ -15,6 +15,7 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
 from social_mpc_nav.ros_testing import Nav, Trace, wait_tracked
 from spring_common.robot_model import BaseLimits, RobotModel
+from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 
 from spring_nvb_msgs.msg import NavigateGoal, NavigateResult, PartClaim
@@ -28,7 +29,7 @@ SLAM = ("local_static_raw_map", "obstacle_map", "local_map", "local_static_cost_
 class NavWaitingRoom(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node("nav_waiting_room_rostest")
+        init_node("nav_waiting_room_rostest")
         cls.limits = BaseLimits.from_params(rospy.get_param("/mobile_base_controller"))
         cls.radius = RobotModel.from_urdf(rospy.get_param("/robot_description")).base_radius_m
         cls.params = rospy.get_param("/social_mpc")

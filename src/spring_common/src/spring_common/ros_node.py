@@ -1,0 +1,77 @@
+"""``init_node``: rospy.init_node, plus a repair of subscriptions that rospy leaves unconnected.
+
+rospy hands each new publisher list to its connection thread through a queue, and that thread
+keeps only the newest list of a topic. When a node subscribes at the moment a publisher of the
+topic registers (a stack starting up), the master's ``publisherUpdate`` (naming the publisher)
+can be queued before the answer to ``registerSubscriber`` (naming none yet): the thread then sees
+only the empty list and never connects. Seen here on a loaded machine: the interaction manager
+never received ``/behaviour/gesture/result`` (the server looked absent for good), a test never
+received ``/odom``. `SubscriptionRepair` asks the master, every ``period_s``, for the publishers
+of this node's subscriptions and gives rospy the list again for any topic with a publisher it is
+not connected to, through the node's own ``publisherUpdate`` slave API; rospy connects only to
+the publishers it has no connection with.
+"""
+
+from __future__ import annotations
+
+import xmlrpc.client
+
+import rosgraph
+import rospy
+from rospy.impl.registration import get_topic_manager
+
+REPAIR_PERIOD_S = 2.0
+
+
+class SubscriptionRepair:
+    """Reconnects this node's subscriptions to publishers that rospy missed (see the module)."""
+
+    def __init__(self, period_s: float = REPAIR_PERIOD_S) -> None:
+        self._master = rosgraph.Master(rospy.get_name())
+        self.repaired: list[tuple[str, str]] = []  # (topic, publisher URI) handed back to rospy
+        self._timer = rospy.Timer(rospy.Duration(period_s), self._check)
+
+    def shutdown(self) -> None:
+        self._timer.shutdown()
+
+    def _check(self, _event: rospy.timer.TimerEvent | None = None) -> None:
+        try:
+            self.check()
+        except (OSError, xmlrpc.client.Error, rosgraph.MasterException):
+            pass  # the master or a node is going away: the next period tries again
+
+    def check(self) -> list[tuple[str, str]]:
+        """One pass: the (topic, publisher URI) pairs handed back to rospy now."""
+        manager = get_topic_manager()
+        subscribed = {name for name, _ in manager.get_subscriptions()}
+        if not subscribed:
+            return []
+        publishers, _, _ = self._master.getSystemState()
+        found = []
+        for topic, nodes in publishers:
+            sub = manager.get_subscriber_impl(topic) if topic in subscribed else None
+            if sub is None or len(sub.connections) >= len(nodes):
+                continue
+            uris = [self._uri(node) for node in nodes]
+            missing = [u for u in uris if u and not sub.has_connection(u)]
+            if missing:
+                node_api = xmlrpc.client.ServerProxy(rospy.get_node_uri())
+                node_api.publisherUpdate("/master", topic, [u for u in uris if u])
+                found += [(topic, u) for u in missing]
+        self.repaired += found
+        return found
+
+    def _uri(self, node: str) -> str:
+        """The node's URI now (not cached: a node restarted under its name has a new one)."""
+        try:
+            return self._master.lookupNode(node)
+        except rosgraph.MasterError:
+            return ""  # gone meanwhile
+
+
+def init_node(name: str, repair_period_s: float = REPAIR_PERIOD_S, **kwargs: object
+              ) -> SubscriptionRepair:
+    """``rospy.init_node(name, **kwargs)`` and a running `SubscriptionRepair`: what every node
+    and command-line client of the workspace starts with."""
+    rospy.init_node(name, **kwargs)
+    return SubscriptionRepair(repair_period_s)

@@ -99,20 +99,28 @@ def mpc_obstacles(static_cost: Grid, win_mask: Grid, dynamic: np.ndarray, margin
     return Grid(full, static_cost.origin_x, static_cost.origin_y, res)
 
 
-def paint_disks(grid: Grid, people: np.ndarray, reach: float) -> np.ndarray:
-    """``grid``'s values plus ``max(0, reach - d)`` around each active person of ``people``
-    (packed by `social.pack_people`): the MPC's people-as-obstacles term, on ``grid``'s cells."""
+def paint_disks(grid: Grid, people: np.ndarray, reach: float, groups: np.ndarray | None = None,
+                margin: float = 0.0, group_sigma_scale: float = 1.0) -> np.ndarray:
+    """``grid``'s values plus ``max(0, R - d)`` around each active person of ``people`` (packed
+    by `social.pack_people`, ``R`` = ``reach``) and each active group of ``groups`` (packed by
+    `social.pack_groups`, ``R`` = members' radius + ``margin``): the MPC's people-as-obstacles
+    terms, on ``grid``'s cells."""
     data = np.array(grid.data, dtype=np.float32, copy=True)
-    res, k = grid.resolution_m, int(math.ceil(reach / grid.resolution_m)) + 1
-    for p in people[people[:, social.PMASK] > 0]:
-        r, c = grid.world_to_cell(p[social.PX], p[social.PY])
+    disks = [(p[social.PX], p[social.PY], reach) for p in people[people[:, social.PMASK] > 0]]
+    if groups is not None:
+        disks += [(g[social.GX], g[social.GY], g[social.GSIGMA] / group_sigma_scale + margin)
+                  for g in groups[groups[:, social.GMASK] > 0]]
+    res = grid.resolution_m
+    for x, y, radius in disks:
+        k = int(math.ceil(radius / res)) + 1
+        r, c = grid.world_to_cell(x, y)
         r0, r1 = max(r - k, 0), min(r + k + 1, data.shape[0])
         c0, c1 = max(c - k, 0), min(c + k + 1, data.shape[1])
         if r0 < r1 and c0 < c1:
             ys = grid.origin_y + (np.arange(r0, r1) + 0.5) * res
             xs = grid.origin_x + (np.arange(c0, c1) + 0.5) * res
-            d = np.hypot(xs[None, :] - p[social.PX], ys[:, None] - p[social.PY])
-            data[r0:r1, c0:c1] += np.maximum(reach - d, 0.0)
+            d = np.hypot(xs[None, :] - x, ys[:, None] - y)
+            data[r0:r1, c0:c1] += np.maximum(radius - d, 0.0)
     return data
 
 
@@ -130,13 +138,17 @@ def cut_like(grid: Grid, like: Grid, fill: float) -> np.ndarray:
     return out
 
 
-def controller_cost(obstacles: Grid, people: np.ndarray, reach_m: float, like: Grid) -> Grid:
+def controller_cost(obstacles: Grid, people: np.ndarray, reach_m: float, like: Grid,
+                    groups: np.ndarray | None = None, margin_m: float = 0.0,
+                    group_sigma_scale: float = 1.0) -> Grid:
     """The obstacle cost the MPC optimises over (m), on ``like``'s cells: ``F_obs`` of static
     and dynamic obstacles (``obstacles``; outside it the highest cost, as the solver cuts its
-    window) plus the intimate-space disk ``max(0, reach_m - d)`` of each packed person."""
+    window) plus the intimate-space disk ``max(0, reach_m - d)`` of each packed person and the
+    o-space disk (members' radius + ``margin_m``) of each packed group."""
     cut = Grid(cut_like(obstacles, like, float(np.max(obstacles.data, initial=0.0))),
                like.origin_x, like.origin_y, like.resolution_m)
-    return Grid(paint_disks(cut, people, reach_m), cut.origin_x, cut.origin_y, cut.resolution_m)
+    return Grid(paint_disks(cut, people, reach_m, groups, margin_m, group_sigma_scale),
+                cut.origin_x, cut.origin_y, cut.resolution_m)
 
 
 def local_maps(robot: tuple[float, float, float], win_mask: Grid, dynamic: np.ndarray,
@@ -164,7 +176,8 @@ def local_maps(robot: tuple[float, float, float], win_mask: Grid, dynamic: np.nd
         return Grid(np.clip(values, 0.0, 100.0), local.origin_x, local.origin_y,
                     local.resolution_m)
 
-    f_obs = controller_cost(obstacles, people, reach_m, local)
+    f_obs = controller_cost(obstacles, people, reach_m, local, groups, margin_m,
+                            social_params.group_sigma_scale)
     soc = social.social_grid(people, groups, social_params, local.origin_x, local.origin_y,
                              local.resolution_m, size)
     peak = max(social_params.amplitude, social_params.group_weight)

@@ -5,14 +5,17 @@ Objective over the horizon (N steps of ``dt``), controls ``u_t = (v_t, omega_t)`
     J = sum_t [ w_goal |p_t - g| + w_heading h_t (1 - cos(theta_t - theta_g))
                 + lambda_obs F_obs(p_t) + lambda_soc F_soc(p_t, t) + lambda_u |u_t / u_max|^2
                 + lambda_du |(u_t - u_{t-1}) / (a_max dt)|^2
-                + lambda_obs sum_people max(0, R - |p_t - q_t|) ] + w_terminal |p_N - g|
+                + lambda_obs sum_people max(0, R - |p_t - q_t|)
+                + lambda_obs sum_groups max(0, r_g + r - |p_t - c_g|) ] + w_terminal |p_N - g|
 
 subject to ``u_min <= u_t <= u_max`` (and the first step within one step of acceleration of the
 last command). ``h_t = exp(-|p_t - g|^2 / 0.18)`` turns the heading term on near the goal, for
 goals with a heading. ``F_obs`` is sampled bilinearly from a fixed-size window of the obstacle
 cost around the robot. The last term makes each person's intimate space an obstacle disk
 (``R`` = intimate radius + base radius + inflation, ``q_t`` the person's position at step t): the
-Gaussian's flat top alone would let the MPC cut through someone.
+Gaussian's flat top alone would let the MPC cut through someone. Likewise each group's o-space
+(the circle of its members, radius ``r_g``, centre ``c_g``, grown by ``r`` = base radius +
+inflation) is an obstacle disk: the robot joins a group on its edge, never between two members.
 
 * `ReferenceSolver`: SPRING's method: the social cost rebuilt each step as a numpy grid around
   the robot (people where they are now), ``F_map = lambda_obs F_obs + lambda_soc F_soc`` sampled
@@ -80,7 +83,8 @@ class _Objective:
     def __init__(self, params: MpcParams, social_params: SocialParams, bounds: RobotBounds,
                  intimate_radius_m: float = INTIMATE_M):
         self.p, self.sp, self.b = params, social_params, bounds
-        self.reach = intimate_radius_m + bounds.radius_m + params.inflation_m
+        self.margin = bounds.radius_m + params.inflation_m
+        self.reach = intimate_radius_m + self.margin
         n = params.horizon_steps
         self.n = n
         self.scale = jnp.array([bounds.v_max, bounds.omega_max])
@@ -104,6 +108,14 @@ class _Objective:
         return self.p.lambda_obs * jnp.sum(jnp.where(active, jnp.maximum(self.reach - d, 0.0),
                                                      0.0), axis=-1)
 
+    def o_space_terms(self, x, y, gg):
+        """``lambda_obs sum max(0, r_g + margin - d)`` of points (N,) against the groups (N, G):
+        the members' circle is an obstacle, as an intimate space is (the group space's smooth
+        peak alone lets the robot thread the gap between two members)."""
+        d = jnp.sqrt((x[:, None] - gg["x"]) ** 2 + (y[:, None] - gg["y"]) ** 2 + 1e-9)
+        return self.p.lambda_obs * jnp.sum(
+            jnp.where(gg["w"] > 0, jnp.maximum(gg["r"] + self.margin - d, 0.0), 0.0), axis=-1)
+
     def predict(self, people, groups):
         """People and groups at each step's time, prepared (independent of the controls)."""
         t = self.times[:, None]
@@ -123,7 +135,8 @@ class _Objective:
                             jnp.max(social.group_space_prepared(jnp, x, y, gg), axis=-1))
         stage = (goal_cost + self.p.lambda_obs * f_obs + self.p.lambda_soc * f_soc
                  + self.control_terms(u, u_prev) + self.people_terms(x, y, pp["x"], pp["y"],
-                                                                      pp["w"] > 0))
+                                                                      pp["w"] > 0)
+                 + self.o_space_terms(x, y, gg))
         return jnp.sum(stage) + self.p.w_terminal * d[-1]
 
     def gridded(self, u, pose, u_prev, goal, fmap, fmap_origin, res, obs, obs_origin, obs_res):
@@ -322,7 +335,8 @@ class ReferenceSolver(_SolverBase):
                 jnp.asarray(problem.goal, f32))
         obs_data = obs.data
         if self.params.reference_social == "grid":  # people now, as obstacle disks in F_obs
-            obs_data = paint_disks(obs, problem.people, self.obj.reach)
+            obs_data = paint_disks(obs, problem.people, self.obj.reach, problem.groups,
+                                   self.obj.margin, self.social_params.group_sigma_scale)
         tail = (jnp.asarray(obs_data, f32), jnp.asarray([obs.origin_x, obs.origin_y], f32),
                 f32(obs.resolution_m))
         if self.params.reference_social == "grid":

@@ -196,10 +196,12 @@ def personal_space(xp, px, py, people, params: SocialParams):
 
 
 def prepare_groups(xp, groups, params: SocialParams):
-    """Per-group constants of the group-space formula: centre, ``1 / (sqrt(2) sigma_m)``, weight."""
+    """Per-group constants of the group-space formula: centre, ``1 / (sqrt(2) sigma_m)``, weight,
+    and the members' radius (the o-space's edge, ``sigma_m / group_sigma_scale``)."""
     return {"x": groups[..., GX], "y": groups[..., GY],
             "k": 1.0 / (math.sqrt(2.0) * groups[..., GSIGMA]),
-            "w": params.group_weight * groups[..., GMASK]}
+            "w": params.group_weight * groups[..., GMASK],
+            "r": groups[..., GSIGMA] / params.group_sigma_scale}
 
 
 def group_space_prepared(xp, px, py, gg):

@@ -10,7 +10,7 @@ import pytest
 from social_mpc_nav.grid import Grid, obstacle_cost
 from social_mpc_nav.model import step
 from social_mpc_nav.mpc import FastSolver, Problem, ReferenceSolver, control_box
-from social_mpc_nav.social import PersonState, pack_groups, pack_people
+from social_mpc_nav.social import GMASK, GroupState, PersonState, pack_groups, pack_people
 
 from social_mpc_nav.config import MpcParams
 
@@ -23,15 +23,16 @@ def cost_grid(mask: Grid, bounds, config) -> Grid:
                 mask.origin_x, mask.origin_y, mask.resolution_m)
 
 
-def closed_loop(solver, obstacles, start, goal, config, people=(), steps=150, dt=0.1):
+def closed_loop(solver, obstacles, start, goal, config, people=(), steps=150, dt=0.1,
+                groups=None):
     """Drive the unicycle with the solver's first control; return states and controls."""
+    groups = pack_groups([], config.mpc.max_groups) if groups is None else groups
     state, u_prev = np.array(start, float), np.zeros(2)
     states, controls = [state], []
     for k in range(steps):
         moved = [replace(p, x=p.x + p.vx * k * dt, y=p.y + p.vy * k * dt) for p in people]
         prob = Problem(state, u_prev, np.array([*goal, 0.0]),
-                       pack_people(moved, config.mpc.max_people),
-                       pack_groups([], config.mpc.max_groups), obstacles)
+                       pack_people(moved, config.mpc.max_people), groups, obstacles)
         u = solver.solve(prob).controls[0]
         state = step(state, u, dt)
         states.append(state)
@@ -80,6 +81,22 @@ def test_passes_a_walking_person_at_a_distance(box_world, bounds, config):
     d = np.hypot(states[:, 0] - (3.0 - 0.6 * t), states[:, 1])
     assert d.min() > config.modes.intimate_radius_m + bounds.radius_m, d.min()
     assert math.hypot(states[-1, 0] - 3.5, states[-1, 1]) < 0.1
+
+
+@pytest.mark.parametrize("cls", SOLVERS)
+def test_goes_around_a_group_never_between_its_members(cls, box_world, bounds, config):
+    # the group's space weakened as a JOIN does near its end: only the o-space disk keeps the
+    # robot from threading the gap between two members (here: straight across the group)
+    obstacles = cost_grid(box_world(width_m=10.0), bounds, config)
+    solver = cls(config.mpc, config.social, bounds)
+    group = GroupState("g", ("a", "b", "c"), 0.0, 0.0, 0.6)
+    packed = pack_groups([group], config.mpc.max_groups, config.social.group_sigma_scale)
+    packed[0, GMASK] = config.modes.join_target_weight
+    states, _ = closed_loop(solver, obstacles, (-2.5, 0.1, 0.0), (2.5, 0.0, 0.0), config,
+                            steps=250, groups=packed)
+    assert math.hypot(states[-1, 0] - 2.5, states[-1, 1]) < 0.1
+    inside = np.hypot(states[:, 0], states[:, 1]).min()
+    assert inside > group.radius_m + bounds.radius_m, inside
 
 
 def test_first_control_is_within_one_step_of_acceleration(bounds, config):

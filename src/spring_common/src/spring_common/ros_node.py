@@ -7,9 +7,10 @@ can be queued before the answer to ``registerSubscriber`` (naming none yet): the
 only the empty list and never connects. Seen here on a loaded machine: the interaction manager
 never received ``/behaviour/gesture/result`` (the server looked absent for good), a test never
 received ``/odom``. `SubscriptionRepair` asks the master, every ``period_s``, for the publishers
-of this node's subscriptions and gives rospy the list again for any topic with a publisher it is
-not connected to, through the node's own ``publisherUpdate`` slave API; rospy connects only to
-the publishers it has no connection with.
+of this node's subscriptions and gives rospy the list again for any topic with a publisher it has
+not been connected to at two checks in a row (a connection being made now is left alone), through
+the node's own ``publisherUpdate`` slave API; rospy connects only to the publishers it has no
+connection with.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ class SubscriptionRepair:
 
     def __init__(self, period_s: float = REPAIR_PERIOD_S) -> None:
         self._master = rosgraph.Master(rospy.get_name())
+        self._unconnected: set[tuple[str, str]] = set()  # (topic, URI) seen at the last check
         self.repaired: list[tuple[str, str]] = []  # (topic, publisher URI) handed back to rospy
         self._timer = rospy.Timer(rospy.Duration(period_s), self._check)
 
@@ -47,17 +49,19 @@ class SubscriptionRepair:
         if not subscribed:
             return []
         publishers, _, _ = self._master.getSystemState()
-        found = []
+        found, unconnected = [], set()
         for topic, nodes in publishers:
             sub = manager.get_subscriber_impl(topic) if topic in subscribed else None
             if sub is None or len(sub.connections) >= len(nodes):
                 continue
-            uris = [self._uri(node) for node in nodes]
-            missing = [u for u in uris if u and not sub.has_connection(u)]
-            if missing:
+            uris = [u for u in (self._uri(node) for node in nodes) if u]
+            missing = {(topic, u) for u in uris if not sub.has_connection(u)}
+            unconnected |= missing
+            if missing & self._unconnected:  # still unconnected a period later
                 node_api = xmlrpc.client.ServerProxy(rospy.get_node_uri())
-                node_api.publisherUpdate("/master", topic, [u for u in uris if u])
-                found += [(topic, u) for u in missing]
+                node_api.publisherUpdate("/master", topic, uris)
+                found += sorted(missing & self._unconnected)
+        self._unconnected = unconnected
         self.repaired += found
         return found
 

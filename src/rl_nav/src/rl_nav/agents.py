@@ -1,0 +1,219 @@
+"""The RL agents: SB3's algorithms plus Double DQN and dueling Double DQN (D3QN).
+
+Neither DDQN nor D3QN is in stable-baselines3 or sb3-contrib, so both are built on SB3's DQN,
+changing only what differs:
+
+* ``DDQN`` values the next state with the target network at the action that the *online*
+  network prefers (van Hasselt et al. 2016), which curbs DQN's overestimation from taking a max
+  over noisy estimates; everything else in ``train()`` is SB3 2.9's DQN.train.
+* ``D3QN`` is DDQN with a dueling Q-network, Q = V + A - mean(A) (Wang et al. 2016), by default.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar, Literal
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3 import A2C, DDPG, DQN, SAC, TD3
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, create_mlp
+from stable_baselines3.common.type_aliases import PyTorchObs
+from stable_baselines3.dqn.policies import CnnPolicy, DQNPolicy, MultiInputPolicy, QNetwork
+from torch import nn
+from torch.nn import functional as F
+
+from rl_nav.encoder import NavigationEncoder
+
+
+class DDQN(DQN):
+    """Double DQN: target r + gamma * Q_target(s', argmax_a Q_online(s', a)) instead of max_a."""
+
+    def train(self, gradient_steps: int, batch_size: int = 100) -> None:
+        # SB3 2.9's DQN.train, line for line, except for the next-state value.
+        self.policy.set_training_mode(True)
+        self._update_learning_rate(self.policy.optimizer)
+
+        losses = []
+        for _ in range(gradient_steps):
+            replay_data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
+            # For n-step replay, discount factor is gamma**n_steps (when no early termination)
+            discounts = replay_data.discounts if replay_data.discounts is not None else self.gamma
+
+            with th.no_grad():
+                next_q_values = self.double_q_next_values(replay_data.next_observations)
+                target_q_values = (
+                    replay_data.rewards + (1 - replay_data.dones) * discounts * next_q_values
+                )
+
+            current_q_values = self.q_net(replay_data.observations)
+            current_q_values = th.gather(current_q_values, dim=1, index=replay_data.actions.long())
+
+            loss = F.smooth_l1_loss(current_q_values, target_q_values)
+            losses.append(loss.item())
+
+            self.policy.optimizer.zero_grad()
+            loss.backward()
+            th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
+            self.policy.optimizer.step()
+
+        self._n_updates += gradient_steps
+
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        self.logger.record("train/loss", np.mean(losses))
+
+    def double_q_next_values(self, next_observations: PyTorchObs) -> th.Tensor:
+        """(B, 1) values of the next states: online network's argmax, target network's value."""
+        next_actions = self.q_net(next_observations).argmax(dim=1, keepdim=True)
+        return th.gather(self.q_net_target(next_observations), dim=1, index=next_actions)
+
+
+class DuelingHead(nn.Module):
+    """Value and advantage streams over the features: Q = V + A - mean_a(A).
+
+    Subtracting the mean makes the split identifiable (a constant moved from A to V would
+    otherwise leave Q unchanged and V meaningless) while keeping A's ranking, hence the argmax.
+    """
+
+    def __init__(
+        self, features_dim: int, n_actions: int, net_arch: list[int], activation_fn: type[nn.Module]
+    ) -> None:
+        super().__init__()
+        self.value_net = nn.Sequential(*create_mlp(features_dim, 1, net_arch, activation_fn))
+        self.advantage_net = nn.Sequential(
+            *create_mlp(features_dim, n_actions, net_arch, activation_fn)
+        )
+
+    def forward(self, features: th.Tensor) -> th.Tensor:
+        advantages = self.advantage_net(features)
+        return self.value_net(features) + advantages - advantages.mean(dim=1, keepdim=True)
+
+
+class DuelingQNetwork(QNetwork):
+    """SB3's QNetwork whose head (``self.q_net``) is a ``DuelingHead``; ``net_arch`` is per stream.
+
+    The shared trunk is the features extractor (the navigation encoder).
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Discrete,
+        features_extractor: BaseFeaturesExtractor,
+        features_dim: int,
+        net_arch: list[int] | None = None,
+        activation_fn: type[nn.Module] = nn.ReLU,
+        normalize_images: bool = True,
+    ) -> None:
+        super().__init__(
+            observation_space,
+            action_space,
+            features_extractor,
+            features_dim,
+            net_arch,
+            activation_fn,
+            normalize_images,
+        )
+        # QNetwork.forward is self.q_net(features): replacing its MLP keeps SB3's forward/_predict.
+        self.q_net = DuelingHead(
+            self.features_dim, int(self.action_space.n), self.net_arch, self.activation_fn
+        )
+
+
+class DuelingDQNPolicy(DQNPolicy):
+    """DQNPolicy whose online and target networks are ``DuelingQNetwork``s."""
+
+    def make_q_net(self) -> DuelingQNetwork:
+        # As DQNPolicy.make_q_net: separate features extractors for the online and target nets.
+        net_args = self._update_features_extractor(self.net_args, features_extractor=None)
+        return DuelingQNetwork(**net_args).to(self.device)
+
+
+class DuelingCnnPolicy(DuelingDQNPolicy, CnnPolicy):
+    """Dueling policy over images (CnnPolicy's defaults: NatureCNN)."""
+
+
+class DuelingMultiInputPolicy(DuelingDQNPolicy, MultiInputPolicy):
+    """Dueling policy over dict observations (MultiInputPolicy's defaults: CombinedExtractor)."""
+
+
+class D3QN(DDQN):
+    """Dueling Double DQN: DDQN whose policy aliases name the dueling policies."""
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
+        "MlpPolicy": DuelingDQNPolicy,
+        "CnnPolicy": DuelingCnnPolicy,
+        "MultiInputPolicy": DuelingMultiInputPolicy,
+    }
+
+
+ALGORITHMS: dict[str, type[BaseAlgorithm]] = {
+    "dqn": DQN,
+    "ddqn": DDQN,
+    "d3qn": D3QN,
+    "ddpg": DDPG,
+    "td3": TD3,
+    "a2c": A2C,
+    "sac": SAC,
+}
+
+ActionKind = Literal["discrete", "continuous"]
+
+# What each algorithm can act in. A2C does both; ACTION_KIND says which one this package uses.
+SUPPORTED_ACTION_KINDS: dict[str, frozenset[str]] = {
+    "dqn": frozenset({"discrete"}),
+    "ddqn": frozenset({"discrete"}),
+    "d3qn": frozenset({"discrete"}),
+    "ddpg": frozenset({"continuous"}),
+    "td3": frozenset({"continuous"}),
+    "sac": frozenset({"continuous"}),
+    "a2c": frozenset({"discrete", "continuous"}),
+}
+
+# A2C acts on the same 28 (v, w) pairs as the DQN family, so that on-policy vs off-policy is
+# compared on one action set (its Gaussian policy over [-1, 1]^2 works too: pass "continuous").
+ACTION_KIND: dict[str, ActionKind] = {
+    name: "discrete" if "discrete" in kinds else "continuous"
+    for name, kinds in SUPPORTED_ACTION_KINDS.items()
+}
+
+# Algorithms whose SB3 policies take share_features_extractor (the DQN family has one Q-network).
+_ACTOR_CRITIC = frozenset({"a2c", "ddpg", "td3", "sac"})
+
+
+def algorithm(name: str) -> type[BaseAlgorithm]:
+    """The algorithm class of ``name`` (case-insensitive), or a ValueError listing the names."""
+    try:
+        return ALGORITHMS[name.lower()]
+    except KeyError:
+        raise ValueError(f"unknown algorithm {name!r}; known: {sorted(ALGORITHMS)}") from None
+
+
+def action_kind(name: str) -> ActionKind:
+    """"discrete" (28 (v, w) pairs) or "continuous" ([-1, 1]^2): the action space ``name`` uses."""
+    algorithm(name)
+    return ACTION_KIND[name.lower()]
+
+
+def is_discrete(name: str) -> bool:
+    return action_kind(name) == "discrete"
+
+
+def encoder_policy_kwargs(
+    name: str, share_features_extractor: bool = True, **encoder_kwargs: Any
+) -> dict[str, Any]:
+    """``policy_kwargs`` putting the navigation encoder in ``name``'s MultiInputPolicy.
+
+    Actor-critic algorithms get ``share_features_extractor`` (default True: one encoder for actor
+    and critic). Note SB3's semantics for DDPG/TD3/SAC: with a shared extractor only the actor's
+    loss trains it (the critic sees it detached); A2C trains it with its combined loss.
+    """
+    kwargs: dict[str, Any] = dict(
+        features_extractor_class=NavigationEncoder, features_extractor_kwargs=dict(encoder_kwargs)
+    )
+    algorithm(name)
+    if name.lower() in _ACTOR_CRITIC:
+        kwargs["share_features_extractor"] = share_features_extractor
+    return kwargs

@@ -1,0 +1,293 @@
+"""The fake ARI's whole simulation, robot and people coupled, without ROS (numpy).
+
+`Simulation` owns what the fake ARI node simulates, so that the node and a reinforcement-learning
+environment step exactly the same model:
+
+- the base (`BaseSim`: limits, acceleration ramps, command timeout, collision refusal against
+  the world's walls/furniture and the people's discs, odometry),
+- the joint groups (`JointGroupSim`, one per controller) and the eyes (`Eyes`),
+- the people (`PeopleSimulation`: social force, reacting to the robot's disc),
+- the head camera's perception (`Perception`), its pose from the base pose and the head joints
+  through the robot description,
+- the robot-centric local occupancy grid (`LocalGridSensor`).
+
+One random generator, seeded by `reset`, serves the base's odometry noise and the perception's
+noise and dropouts (as in the node): the same seed and world give the same trajectories.
+
+Two ways to drive it:
+
+- `step(v, w, dt_s)` (RL): a velocity command, then the base, joints, eyes, people, perception
+  and local grid advanced by ``dt_s`` on the simulation's own clock (t = 0 at `reset`); returns a
+  `SimObservation` of plain Python/numpy values;
+- the node's timers call the parts at their own rates and times (any epoch):
+  `advance_robot(t)`, `step_eyes(dt, target)`, `step_people(...)`, `sync_people()`,
+  `local_grid()`.
+
+Example::
+
+    sim = Simulation(SimulationConfig(), model, limits, Frames(), world, seed=0)
+    for _ in range(100):
+        obs = sim.step(0.5, 0.1, 0.1)
+    obs.pose_map, obs.perceived, obs.local_grid.shape, obs.collisions
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from spring_common.robot_model import BaseLimits, Frames, RobotModel
+from spring_common.world import World
+
+from ari_fake_robot.base import BaseSim, BaseSimConfig, Collision, Pose, StaticClearance
+from ari_fake_robot.config import DEFAULT_CONTROLLERS, FakeAriConfig
+from ari_fake_robot.eyes import Eyes, EyesConfig
+from ari_fake_robot.joints import GoalReport, JointGroupSim
+from ari_fake_robot.local_grid import LocalGridConfig, LocalGridSensor
+from ari_fake_robot.people_params import PeopleConfig, PeopleSimParams, PerceptionParams
+from ari_fake_robot.people_sim import PeopleSimulation, PersonState
+from ari_fake_robot.perception import Observation, Perception
+
+WHEEL_JOINTS = ("wheel_left_joint", "wheel_right_joint")
+
+
+@dataclass(frozen=True)
+class SimulationConfig:
+    """The simulation's settings (defaults = the fake ARI's); robot constants are not here.
+
+    ``people=False`` simulates no people at all (the node without its people part).
+    """
+
+    rate_hz: float = 50.0
+    odom_noise_linear: float = 0.0
+    odom_noise_angular: float = 0.0
+    controllers: Mapping[str, str] = field(default_factory=lambda: dict(DEFAULT_CONTROLLERS))
+    initial_joints: Mapping[str, float] = field(default_factory=dict)
+    local_grid: LocalGridConfig = field(default_factory=LocalGridConfig)
+    eyes: EyesConfig = field(default_factory=EyesConfig)
+    people_sim: PeopleSimParams = field(default_factory=PeopleSimParams)
+    perception: PerceptionParams = field(default_factory=PerceptionParams)
+    people: bool = True
+
+    @classmethod
+    def from_fake_ari(cls, config: FakeAriConfig, people: PeopleConfig | None = None,
+                      with_people: bool = True) -> SimulationConfig:
+        """The settings of the fake ARI node (``~`` and ``~people`` parameters)."""
+        people = people if people is not None else PeopleConfig()
+        return cls(rate_hz=config.rate_hz, odom_noise_linear=config.odom_noise_linear,
+                   odom_noise_angular=config.odom_noise_angular,
+                   controllers=dict(config.controllers),
+                   initial_joints=dict(config.initial_joints), local_grid=config.local_grid,
+                   eyes=config.eyes, people_sim=people.sim, perception=people.perception,
+                   people=with_people)
+
+
+@dataclass(frozen=True)
+class SimObservation:
+    """What one `Simulation.step` gives back (map frame unless named; SI units).
+
+    ``pose_map``/``pose_odom``: (x, y, yaw) of the base in map and in odom; ``velocity``:
+    (v m/s, w rad/s) executed; ``camera_pose``: (x, y, yaw) of the head camera in map;
+    ``people``: ground truth of the present people; ``perceived``: the head camera's tracks
+    (as published per ROS4HRI); ``local_grid``: (H, W) int8, base frame (None if not asked);
+    ``collisions``: the refused base steps of this step.
+    """
+
+    t_s: float
+    pose_map: Pose
+    pose_odom: Pose
+    velocity: tuple[float, float]
+    joints: dict[str, float]
+    camera_pose: Pose
+    people: list[PersonState]
+    perceived: list[Observation]
+    local_grid: np.ndarray | None
+    collisions: list[Collision]
+
+
+class Simulation:
+    """The fake ARI's robot and people, coupled; see the module docstring.
+
+    Args:
+        config: SimulationConfig (the node builds it from its parameters).
+        model: the robot description (joints, limits, wheel and base geometry, link chain).
+        limits: the base's velocity/acceleration limits (``/mobile_base_controller``).
+        frames: TF frame names (``base``, ``camera``, ``eyes`` are used here).
+        world: the initial world; `reset` may change it.
+        seed: seed of the random generator.
+        t0_s: the clock at the start (the node passes ROS time; RL leaves 0).
+    """
+
+    def __init__(self, config: SimulationConfig, model: RobotModel, limits: BaseLimits,
+                 frames: Frames, world: World, seed: int = 0, t0_s: float = 0.0) -> None:
+        self.config = config
+        self.model = model
+        self.limits = limits
+        self.frames = frames
+        self.base_config = BaseSimConfig.from_model(
+            model, limits, rate_hz=config.rate_hz, odom_noise_linear=config.odom_noise_linear,
+            odom_noise_angular=config.odom_noise_angular)
+        self._joint_names: dict[str, list[str]] = {}
+        for controller, prefix in config.controllers.items():
+            names = model.joints_of_group(prefix)
+            if not names:
+                raise ValueError(f"controllers.{controller}: no movable joint of the robot "
+                                 f"description starts with '{prefix}'")
+            self._joint_names[controller] = names
+        for name in WHEEL_JOINTS:
+            model.joint(name)
+        self.wheel_names = list(WHEEL_JOINTS)
+        self.world: World | None = None
+        self.reset(seed, world, t0_s)
+
+    # -- episodes ----------------------------------------------------------------------------
+    def reset(self, seed: int, world: World | None = None, t0_s: float = 0.0) -> None:
+        """Everything back to the world's start, one generator reseeded with ``seed``.
+
+        A new ``world`` rebuilds its distance fields and sensors; the same world reuses them.
+        """
+        if world is not None and world is not self.world:
+            self._load_world(world)
+        self.rng = np.random.default_rng(seed)
+        self.t_s = float(t0_s)
+        self._last_tick_s = self.t_s
+        self.base = BaseSim(self.base_config, pose=self.world.robot_pose,
+                            clearance=self._clearance, rng=self.rng, t0_s=self.t_s)
+        self.groups = {c: JointGroupSim(self.model, names, self.config.initial_joints)
+                       for c, names in self._joint_names.items()}
+        self.eyes = Eyes(self.config.eyes)
+        self.people: PeopleSimulation | None = None
+        self.perception: Perception | None = None
+        if self.config.people:
+            if self._people_template is None:
+                self._people_template = PeopleSimulation(self.world, self.config.people_sim,
+                                                         self.rng)
+            self.people = self._people_template
+            self.people.rng = self.rng
+            self.people.reset()
+            self.perception = Perception(self.config.perception, self.rng, self.world.occupancy())
+        self.perceived: list[Observation] = []
+
+    def _load_world(self, world: World) -> None:
+        self.world = world
+        grid = world.occupancy()
+        self._clearance = StaticClearance(grid)
+        self.local_grid_sensor = LocalGridSensor(self.config.local_grid, grid)
+        self._people_template: PeopleSimulation | None = None  # built at reset, kept per world
+
+    # -- geometry ----------------------------------------------------------------------------
+    def joint_positions(self) -> dict[str, float]:
+        """Positions (rad) of every simulated joint but the wheels."""
+        out: dict[str, float] = {}
+        for group in self.groups.values():
+            out.update(group.state())
+        return out
+
+    def link_in_map(self, link: str) -> np.ndarray:
+        """4x4 pose of a robot link in map, from the base pose and the joint state."""
+        return pose_matrix(*self.base.pose) @ self.model.transform(
+            self.frames.base, link, self.joint_positions())
+
+    def camera_pose(self) -> Pose:
+        """(x, y, yaw) of the head camera in map: where the head joints point it."""
+        camera = self.link_in_map(self.frames.camera)
+        return (float(camera[0, 3]), float(camera[1, 3]),
+                math.atan2(camera[1, 0], camera[0, 0]))
+
+    # -- the parts, at the caller's times (the node's timers) ----------------------------------
+    def command_joints(self, controller: str, joint_names: Sequence[str],
+                       points: Sequence[tuple[float, Sequence[float]]],
+                       t_s: float | None = None, start_s: float | None = None) -> GoalReport:
+        """A trajectory goal for one controller (see `JointGroupSim.set_goal`), now if no t_s."""
+        now = self.t_s if t_s is None else t_s
+        return self.groups[controller].set_goal(now, list(joint_names), points, start_s=start_s)
+
+    def advance_robot(self, t_s: float) -> tuple[list[Collision], float]:
+        """Base up to ``t_s`` (fixed substeps), then the joints; returns (collisions, dt_s).
+
+        ``dt_s`` is the time since the previous call (0 if the clock went back); the eyes are
+        stepped separately (`step_eyes`), after the joints, as their target needs the new pose.
+        """
+        dt = max(t_s - self._last_tick_s, 0.0)
+        self._last_tick_s = t_s
+        self.t_s = t_s
+        collisions = self.base.advance_to(t_s)
+        for group in self.groups.values():
+            group.step(t_s, dt)
+        return collisions, dt
+
+    def step_eyes(self, dt_s: float, target_map: Sequence[float] | None) -> None:
+        """The eyes towards a point in map (m) for ``dt_s``; None: back to rest."""
+        target = None
+        if target_map is not None:
+            eyes = self.link_in_map(self.frames.eyes)
+            target = (np.linalg.inv(eyes) @ np.append(np.asarray(target_map, float), 1.0))[:3]
+        self.eyes.step(dt_s, target)
+
+    def step_people(self, t_world_s: float, dt_s: float, t_perception_s: float,
+                    robot_xy: Sequence[float] | None = None,
+                    camera_pose: Sequence[float] | None = None) -> list[Observation]:
+        """People by ``dt_s`` (timeline at ``t_world_s``), then what the camera perceives.
+
+        ``robot_xy`` and ``camera_pose`` default to the current ones (the node passes a
+        snapshot taken under its lock). The base learns the new discs only at `sync_people`.
+        """
+        if self.people is None or self.perception is None:
+            return []
+        robot = self.base.pose[:2] if robot_xy is None else robot_xy
+        camera = self.camera_pose() if camera_pose is None else camera_pose
+        self.people.step(t_world_s, dt_s, robot, self.base_config.radius_m)
+        self.perceived = self.perception.observe(t_perception_s, camera,
+                                                 self.people.ground_truth())
+        return self.perceived
+
+    def sync_people(self) -> None:
+        """The people's current discs become the base's obstacles (and the local grid's)."""
+        if self.people is None:
+            return
+        xy, radii = self.people.positions_and_radii()
+        self.base.set_people(xy, radii, [p.id for p in self.people.ground_truth()])
+
+    def local_grid(self) -> np.ndarray:
+        """The local occupancy grid at the base's pose with the discs the base knows."""
+        xy, radii = self.base.people_discs
+        return self.local_grid_sensor.compute(self.base.pose, xy, radii)
+
+    # -- one environment step ----------------------------------------------------------------
+    def step(self, v_mps: float, w_radps: float, dt_s: float,
+             look_at_map: Sequence[float] | None = None, grid: bool = True) -> SimObservation:
+        """Commands (v, w) now, then advances everything by ``dt_s`` seconds.
+
+        Order: base (fixed substeps of 1/rate_hz, so ``dt_s`` should be a multiple), joints,
+        eyes, people (reacting to the robot's new pose), perception from the new camera pose,
+        the people's discs to the base, the local grid. Raises ValueError on a non-finite
+        command or a ``dt_s`` that is not finite and > 0.
+        """
+        if not (math.isfinite(dt_s) and dt_s > 0.0):
+            raise ValueError(f"step: dt_s={dt_s!r} must be a finite number > 0")
+        self.base.command(self.t_s, v_mps, w_radps)
+        collisions, dt = self.advance_robot(self.t_s + dt_s)
+        self.step_eyes(dt, look_at_map)
+        self.step_people(self.t_s, dt, self.t_s)
+        self.sync_people()
+        return self.observe(collisions, grid)
+
+    def observe(self, collisions: Sequence[Collision] = (), grid: bool = True) -> SimObservation:
+        """The current state as plain values (see `SimObservation`)."""
+        people = self.people.ground_truth() if self.people is not None else []
+        return SimObservation(
+            t_s=self.t_s, pose_map=self.base.pose, pose_odom=self.base.odom_pose,
+            velocity=self.base.velocity, joints=self.joint_positions(),
+            camera_pose=self.camera_pose(), people=people, perceived=list(self.perceived),
+            local_grid=self.local_grid() if grid else None, collisions=list(collisions))
+
+
+def pose_matrix(x: float, y: float, yaw: float) -> np.ndarray:
+    """4x4 homogeneous matrix of a planar pose."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    out = np.eye(4)
+    out[:2, :2] = [[c, -s], [s, c]]
+    out[0, 3], out[1, 3] = x, y
+    return out

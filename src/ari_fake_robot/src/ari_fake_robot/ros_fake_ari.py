@@ -1,4 +1,4 @@
-"""The fake ARI's ROS side: parameters in, messages converted, the simulation cores called.
+"""The fake ARI's ROS side: parameters in, messages converted, `Simulation` called, messages out.
 
 Inputs: ``nav_vel`` (Twist), ``/{head,arm_left,arm_right}_controller/command``
 (JointTrajectory), ``/robot_face/look_at`` (PointStamped). Outputs: TF ``map -> odom ->
@@ -6,8 +6,11 @@ base_footprint`` and ``current_gaze_target``, ``/odom``, ``/joint_states`` (all 
 ``rate_hz``), latched ``/map``, ``/slam/grid_map`` (robot-centric, ``local_grid_rate_hz``),
 ``~collision`` and ``~errors`` (std_msgs/String), the people per ROS4HRI (``people_rate_hz``).
 
-Callbacks validate and store; timers advance the simulation under one lock. A bad command is
-refused with a log line (and a message on ``~errors``); the node keeps running.
+The robot and people model is `ari_fake_robot.simulation.Simulation` (ROS-free, shared with
+the RL environment); this adapter keeps ROS time, the look-at frames (TF), the world timeline's
+hold, collision reporting and publishing. Callbacks validate and store; timers advance the
+simulation under one lock. A bad command is refused with a log line (and a message on
+``~errors``); the node keeps running.
 """
 
 from __future__ import annotations
@@ -29,23 +32,14 @@ from spring_common.world import World, load_world
 from std_msgs.msg import Empty, String
 from trajectory_msgs.msg import JointTrajectory
 
-from ari_fake_robot.base import BaseSim, BaseSimConfig, StaticClearance
 from ari_fake_robot.config import FakeAriConfig
-from ari_fake_robot.eyes import Eyes
-from ari_fake_robot.joints import JointGroupSim, StaleTrajectory, TrajectoryError
-from ari_fake_robot.local_grid import LocalGridSensor
+from ari_fake_robot.joints import StaleTrajectory, TrajectoryError
+from ari_fake_robot.people_params import PeopleConfig
+from ari_fake_robot.simulation import Simulation, SimulationConfig, pose_matrix
 
 
 def _yaw_quaternion(yaw: float) -> tuple[float, float, float, float]:
     return (0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
-
-
-def _pose_matrix(x: float, y: float, yaw: float) -> np.ndarray:
-    c, s = math.cos(yaw), math.sin(yaw)
-    out = np.eye(4)
-    out[:2, :2] = [[c, -s], [s, c]]
-    out[0, 3], out[1, 3] = x, y
-    return out
 
 
 def grid_message(data: np.ndarray, frame: str, stamp: rospy.Time, resolution_m: float,
@@ -64,43 +58,28 @@ def grid_message(data: np.ndarray, frame: str, stamp: rospy.Time, resolution_m: 
 
 
 class FakeAri:
-    """Owns the simulation cores, the publishers, subscribers and timers."""
+    """Owns the publishers, subscribers and timers around one `Simulation`."""
 
     def __init__(self, config: FakeAriConfig, world: World, model: RobotModel, frames: Frames,
-                 people_config: object | None = None) -> None:
+                 people_config: PeopleConfig | None = None) -> None:
         self.config = config
         self.world = world
         self.model = model
         self.frames = frames
         self.lock = threading.Lock()
-        rng = np.random.default_rng(config.seed)
-        limits = load_base_limits()
-        grid = world.occupancy()
-        self.base = BaseSim(
-            BaseSimConfig.from_model(model, limits, rate_hz=config.rate_hz,
-                                     odom_noise_linear=config.odom_noise_linear,
-                                     odom_noise_angular=config.odom_noise_angular),
-            pose=world.robot_pose, clearance=StaticClearance(grid), rng=rng,
+        publisher_cls = self._people_publisher_class()
+        self.sim = Simulation(
+            SimulationConfig.from_fake_ari(config, people_config,
+                                           with_people=publisher_cls is not None),
+            model, load_base_limits(), frames, world, seed=config.seed,
             t0_s=rospy.Time.now().to_sec())
-        self.groups: dict[str, JointGroupSim] = {}
-        for controller, prefix in config.controllers.items():
-            names = model.joints_of_group(prefix)
-            if not names:
-                raise ValueError(f"controllers.{controller}: no movable joint of the robot "
-                                 f"description starts with '{prefix}'")
-            self.groups[controller] = JointGroupSim(model, names, config.initial_joints)
-        self.wheel_names = ["wheel_left_joint", "wheel_right_joint"]
-        for name in self.wheel_names:
-            model.joint(name)
-        self.eyes = Eyes(config.eyes)
-        self.local_grid = LocalGridSensor(config.local_grid, grid)
+        grid = world.occupancy()
         self._look_at: PointStamped | None = None
         self._look_at_received = 0.0
         self._tf_buffer: tf2_ros.Buffer | None = None
         self._last_collision_report = -math.inf
         self._last_collision_s = -math.inf
-        self._last_tick = rospy.Time.now().to_sec()
-        self._people = self._make_people(people_config, rng)
+        self._people = self._make_people(people_config, publisher_cls)
 
         self.tf = tf2_ros.TransformBroadcaster()
         self.joint_pub = rospy.Publisher("/joint_states", JointState, queue_size=5)
@@ -112,7 +91,7 @@ class FakeAri:
         self.map_pub.publish(grid_message(grid.data, frames.map, rospy.Time.now(),
                                           grid.resolution_m, grid.origin_x, grid.origin_y))
         rospy.Subscriber("nav_vel", Twist, self._on_twist, queue_size=1)
-        for controller in self.groups:
+        for controller in self.sim.groups:
             rospy.Subscriber(f"/{controller}/command", JointTrajectory, self._on_trajectory,
                              callback_args=controller, queue_size=5)
         rospy.Subscriber("/robot_face/look_at", PointStamped, self._on_look_at, queue_size=1)
@@ -127,19 +106,20 @@ class FakeAri:
                       f"{world.robot_pose}, {len(world.people)} people")
 
     # -- people (the people engineer's classes) --------------------------------------------
-    def _make_people(self, people_config: object | None, rng: np.random.Generator):
+    @staticmethod
+    def _people_publisher_class() -> type | None:
         try:
-            from ari_fake_robot.people_params import PeopleConfig
-            from ari_fake_robot.people_sim import PeopleSimulation
-            from ari_fake_robot.perception import Perception
             from ari_fake_robot.ros_people_publisher import PeoplePublisher
-        except ImportError as err:  # people simulation not installed: run without people
+        except ImportError as err:  # no hri_msgs: run without people
             rospy.logwarn(f"fake ARI: no people simulation ({err}); running without people")
             return None
+        return PeoplePublisher
+
+    def _make_people(self, people_config: PeopleConfig | None, publisher_cls: type | None):
+        if publisher_cls is None:
+            return None
         cfg = people_config if people_config is not None else PeopleConfig()
-        sim = PeopleSimulation(self.world, cfg.sim, rng)
-        perception = Perception(cfg.perception, rng, self.world.occupancy())  # line of sight
-        publisher = PeoplePublisher(cfg.publisher, reference_frame=self.frames.map)
+        publisher = publisher_cls(cfg.publisher, reference_frame=self.frames.map)
         self._people_t = rospy.Time.now().to_sec()
         self._people_t0 = self._people_t  # the world timeline's t = 0
         self._perception_t0 = self._people_t  # the perception's clock, never reset
@@ -147,7 +127,7 @@ class FakeAri:
         if self._timeline_held:
             rospy.Subscriber("~start_timeline", Empty, self._on_start_timeline, queue_size=1)
             rospy.loginfo("fake ARI: the world's timeline waits for ~start_timeline")
-        return sim, perception, publisher
+        return publisher
 
     def _on_start_timeline(self, _msg: Empty) -> None:
         with self.lock:
@@ -167,9 +147,9 @@ class FakeAri:
         now = rospy.Time.now().to_sec()
         with self.lock:
             try:
-                self.base.command(now, v, w)
+                self.sim.base.command(now, v, w)
             except ValueError:
-                self.base.stop()
+                self.sim.base.stop()
                 self.refuse(f"nav_vel: refused a non-finite Twist (linear.x={v}, "
                             f"angular.z={w}); the base stops")
 
@@ -179,8 +159,8 @@ class FakeAri:
         stamp = msg.header.stamp.to_sec() if not msg.header.stamp.is_zero() else None
         with self.lock:
             try:
-                report = self.groups[controller].set_goal(now, list(msg.joint_names), points,
-                                                          start_s=stamp)
+                report = self.sim.command_joints(controller, msg.joint_names, points, t_s=now,
+                                                 start_s=stamp)
             except StaleTrajectory as err:
                 caller = msg._connection_header.get("callerid", "?")
                 rospy.loginfo(f"fake ARI: /{controller}/command from {caller}: {err}")
@@ -201,26 +181,15 @@ class FakeAri:
             self._look_at_received = rospy.Time.now().to_sec()
 
     # -- geometry ----------------------------------------------------------------------------
-    def _joint_positions(self) -> dict[str, float]:
-        out: dict[str, float] = {}
-        for group in self.groups.values():
-            out.update(group.state())
-        return out
-
-    def _link_in_map(self, link: str) -> np.ndarray:
-        """4x4 pose of a robot link in map, from the base pose and the joint state."""
-        base = _pose_matrix(*self.base.pose)
-        return base @ self.model.transform(self.frames.base, link, self._joint_positions())
-
     def _target_in_map(self, msg: PointStamped) -> np.ndarray | None:
         p = np.array([msg.point.x, msg.point.y, msg.point.z, 1.0])
         frame = msg.header.frame_id.lstrip("/") or self.frames.map
         if frame == self.frames.map:
             return p[:3]
         if frame == self.frames.odom:
-            return (_pose_matrix(*self.base.map_to_odom) @ p)[:3]
+            return (pose_matrix(*self.sim.base.map_to_odom) @ p)[:3]
         if frame == self.frames.base or frame in {j.child for j in self.model.joints.values()}:
-            return (self._link_in_map(frame) @ p)[:3]
+            return (self.sim.link_in_map(frame) @ p)[:3]
         if self._tf_buffer is None:
             self._tf_buffer = tf2_ros.Buffer(rospy.Duration(5.0))
             self._tf_listener = tf2_ros.TransformListener(self._tf_buffer)
@@ -236,24 +205,17 @@ class FakeAri:
         stamp = rospy.Time.now()
         now = stamp.to_sec()
         with self.lock:
-            dt = max(now - self._last_tick, 0.0)
-            self._last_tick = now
-            collisions = self.base.advance_to(now)
-            for group in self.groups.values():
-                group.step(now, dt)
-            self._step_eyes(now, dt)
+            collisions, dt = self.sim.advance_robot(now)
+            self.sim.step_eyes(dt, self._look_target(now))
             self._report_collisions(collisions, now)
             self._publish_state(stamp)
 
-    def _step_eyes(self, now: float, dt: float) -> None:
-        target = None
+    def _look_target(self, now: float) -> np.ndarray | None:
+        """The last /robot_face/look_at point in map, unless timed out or unresolvable."""
         timeout = self.config.look_at_timeout_s
         if self._look_at is not None and (timeout <= 0 or now - self._look_at_received <= timeout):
-            in_map = self._target_in_map(self._look_at)
-            if in_map is not None:
-                eyes = self._link_in_map(self.frames.eyes)
-                target = (np.linalg.inv(eyes) @ np.append(in_map, 1.0))[:3]
-        self.eyes.step(dt, target)
+            return self._target_in_map(self._look_at)
+        return None
 
     def _report_collisions(self, collisions: list, now: float) -> None:
         """~collision and a log line when a collision starts, then at most once a period."""
@@ -268,14 +230,14 @@ class FakeAri:
             self._last_collision_report = now
 
     def _publish_state(self, stamp: rospy.Time) -> None:
-        base = self.base
+        base = self.sim.base
         f = self.frames
         js = JointState()
         js.header.stamp = stamp
-        js.name = list(self.wheel_names)
+        js.name = list(self.sim.wheel_names)
         js.position = list(base.wheel_positions)
         js.velocity = list(base.wheel_velocities)
-        for group in self.groups.values():
+        for group in self.sim.groups.values():
             js.name += group.joint_names
             js.position += group.positions.tolist()
             js.velocity += group.velocities.tolist()
@@ -283,7 +245,7 @@ class FakeAri:
 
         ox, oy, oth = base.odom_pose
         mx, my, mth = base.map_to_odom
-        gaze = self.eyes.gaze_point()
+        gaze = self.sim.eyes.gaze_point()
         tfs = [self._transform(stamp, f.map, f.odom, (mx, my, 0.0), _yaw_quaternion(mth)),
                self._transform(stamp, f.odom, f.base, (ox, oy, 0.0), _yaw_quaternion(oth)),
                self._transform(stamp, f.eyes, f.gaze_target, gaze, (0.0, 0.0, 0.0, 1.0))]
@@ -311,43 +273,34 @@ class FakeAri:
         r.x, r.y, r.z, r.w = quat
         return t
 
-    def _people_discs(self) -> tuple[np.ndarray, np.ndarray, list[str]]:
-        if self._people is None:
-            return np.zeros((0, 2)), np.zeros(0), []
-        sim = self._people[0]
-        xy, radii = sim.positions_and_radii()
-        ids = [p.id for p in sim.ground_truth()]
-        return xy, radii, ids
-
     def _tick_people(self, event: rospy.timer.TimerEvent) -> None:
         stamp = rospy.Time.now()
         now = stamp.to_sec()
-        sim, perception, publisher = self._people
+        publisher = self._people
         with self.lock:
-            robot = self.base.pose
-            camera = self._link_in_map(self.frames.camera)
+            robot = self.sim.base.pose
+            camera_pose = self.sim.camera_pose()
             held, t0 = self._timeline_held, self._people_t0
-        camera_pose = (camera[0, 3], camera[1, 3], math.atan2(camera[1, 0], camera[0, 0]))
         dt = 0.0 if held else min(max(now - self._people_t, 0.0), 0.5)
         self._people_t = now
         t_world = 0.0 if held else now - t0
+        people = self.sim.people
         try:
-            sim.step(t_world, dt, robot[:2], self.base.config.radius_m)
-            obs = perception.observe(now - self._perception_t0, camera_pose, sim.ground_truth())
-            publisher.publish(stamp, obs, sim.groups(), sim.pop_speech())
+            obs = self.sim.step_people(t_world, dt, now - self._perception_t0, robot[:2],
+                                       camera_pose)
+            publisher.publish(stamp, obs, people.groups(), people.pop_speech())
         except Exception as err:  # noqa: BLE001 - a people bug must not stop the robot
             rospy.logerr_throttle(5.0, f"fake ARI: people simulation failed: {err!r}")
             return
-        xy, radii, ids = self._people_discs()
         with self.lock:
-            self.base.set_people(xy, radii, ids)
+            self.sim.sync_people()
 
     def _tick_grid(self, event: rospy.timer.TimerEvent) -> None:
         stamp = rospy.Time.now()
         with self.lock:
-            pose = self.base.pose
-            xy, radii = self.base.people_discs
-        data = self.local_grid.compute(pose, xy, radii)
+            pose = self.sim.base.pose
+            xy, radii = self.sim.base.people_discs
+        data = self.sim.local_grid_sensor.compute(pose, xy, radii)
         cfg = self.config.local_grid
         self.local_pub.publish(grid_message(data, self.frames.base, stamp, cfg.resolution_m,
                                             cfg.origin, cfg.origin))
@@ -356,7 +309,7 @@ class FakeAri:
         for timer in self._timers:
             timer.shutdown()
         if self._people is not None:
-            self._people[2].close()
+            self._people.close()
 
 
 def main() -> None:

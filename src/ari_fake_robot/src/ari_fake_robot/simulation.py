@@ -150,6 +150,8 @@ class Simulation:
         """
         if world is not None and world is not self.world:
             self._load_world(world)
+        if self.world is None:
+            raise ValueError("reset: no world given and none loaded before")
         self.rng = np.random.default_rng(seed)
         self.t_s = float(t0_s)
         self._last_tick_s = self.t_s
@@ -270,17 +272,20 @@ class Simulation:
         self.base.command(self.t_s, v_mps, w_radps)
         collisions, dt = self.advance_robot(self.t_s + dt_s)
         self.step_eyes(dt, look_at_map)
-        self.step_people(self.t_s, dt, self.t_s)
+        camera = self.camera_pose()
+        self.step_people(self.t_s, dt, self.t_s, camera_pose=camera)
         self.sync_people()
-        return self.observe(collisions, grid)
+        return self.observe(collisions, grid, camera)
 
-    def observe(self, collisions: Sequence[Collision] = (), grid: bool = True) -> SimObservation:
+    def observe(self, collisions: Sequence[Collision] = (), grid: bool = True,
+                camera_pose: Pose | None = None) -> SimObservation:
         """The current state as plain values (see `SimObservation`)."""
         people = self.people.ground_truth() if self.people is not None else []
         return SimObservation(
             t_s=self.t_s, pose_map=self.base.pose, pose_odom=self.base.odom_pose,
             velocity=self.base.velocity, joints=self.joint_positions(),
-            camera_pose=self.camera_pose(), people=people, perceived=list(self.perceived),
+            camera_pose=self.camera_pose() if camera_pose is None else camera_pose,
+            people=people, perceived=list(self.perceived),
             local_grid=self.local_grid() if grid else None, collisions=list(collisions))
 
 

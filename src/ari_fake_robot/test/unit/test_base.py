@@ -2,11 +2,9 @@
 
 import dataclasses
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 from ari_fake_robot.base import (
     BaseSim,
     BaseSimConfig,
@@ -15,20 +13,7 @@ from ari_fake_robot.base import (
     integrate_unicycle,
     invert,
 )
-from spring_common.robot_model import BaseLimits, RobotModel
 from spring_common.world import World
-
-BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
-
-
-@pytest.fixture(scope="module")
-def model() -> RobotModel:
-    return RobotModel.from_urdf((BRINGUP / "urdf" / "ari.urdf").read_text())
-
-
-@pytest.fixture(scope="module")
-def limits() -> BaseLimits:
-    return BaseLimits.from_params(yaml.safe_load((BRINGUP / "config/robot/base.yaml").read_text()))
 
 
 @pytest.fixture()

@@ -1,20 +1,13 @@
 """JointGroupSim: interpolation from the current state, position and velocity limits, errors."""
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from ari_fake_robot.joints import JointGroupSim, StaleTrajectory, TrajectoryError
-from spring_common.robot_model import RobotModel
 
-BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
 DT = 0.02
 
-
-@pytest.fixture(scope="module")
-def model() -> RobotModel:
-    return RobotModel.from_urdf((BRINGUP / "urdf" / "ari.urdf").read_text())
 
 
 @pytest.fixture()

@@ -6,10 +6,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 from ari_fake_robot.people_params import PeopleConfig, PerceptionParams
 from ari_fake_robot.simulation import Simulation, SimulationConfig
-from spring_common.robot_model import BaseLimits, Frames, RobotModel
+from spring_common.robot_model import Frames
 from spring_common.world import World, load_world
 
 from ari_fake_robot.config import FakeAriConfig
@@ -18,14 +17,6 @@ BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
 DT = 0.02  # the fake ARI's control period at rate_hz = 50
 
 
-@pytest.fixture(scope="module")
-def model() -> RobotModel:
-    return RobotModel.from_urdf((BRINGUP / "urdf" / "ari.urdf").read_text())
-
-
-@pytest.fixture(scope="module")
-def limits() -> BaseLimits:
-    return BaseLimits.from_params(yaml.safe_load((BRINGUP / "config/robot/base.yaml").read_text()))
 
 
 @pytest.fixture(scope="module")

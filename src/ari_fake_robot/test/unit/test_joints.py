@@ -9,7 +9,6 @@ from ari_fake_robot.joints import JointGroupSim, StaleTrajectory, TrajectoryErro
 DT = 0.02
 
 
-
 @pytest.fixture()
 def head(model) -> JointGroupSim:
     return JointGroupSim(model, model.joints_of_group("head_"))

@@ -17,8 +17,6 @@ BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
 DT = 0.02  # the fake ARI's control period at rate_hz = 50
 
 
-
-
 @pytest.fixture(scope="module")
 def waiting_room() -> World:
     return load_world(BRINGUP / "worlds" / "waiting_room.yaml")

@@ -1,0 +1,28 @@
+# SocialNavEnv settings (rl_nav.env_config.load_env_config). Every key is optional (the value
+# here is its default) and checked: an unknown key or a bad value fails at load.
+control:
+  period_s: 0.2            # simulated seconds per env step (5 Hz decisions)
+  substeps: 2              # Simulation.step calls per env step; period_s/substeps: whole 1/rate_hz ticks
+  allow_reverse: false     # continuous actions: v from the base's min_linear_mps (< 0) if true, else 0
+observation:
+  size_m: 6.4              # robot-centric grid side (m); with resolution 0.1 -> 64 x 64
+  resolution_m: 0.1
+  range_m: 3.2             # simulated range sensor for channel 0 (ray casting cost ~ range^2/res)
+  people_source: "true"    # "true" (simulated people) or "perceived" (head camera tracks)
+  velocity_channels: true  # channels 2-3: people's vx, vy in the robot frame (needs "true")
+  max_person_speed_mps: 1.5
+  max_goal_distance_m: 30.0
+termination:
+  goal_tolerance_m: 0.3
+  heading_tolerance_rad: null   # null: reaching the position is enough
+  max_steps: 300                # truncation
+reward:                    # per step; penalties are magnitudes (subtracted)
+  progress: 1.0            # x metres gained toward the goal
+  success_bonus: 10.0
+  collision_penalty: 10.0
+  intimate_penalty: 1.0    # x depth into the intimate zone, (r_i - d) / r_i
+  personal_penalty: 0.2    # x depth into the personal ring, (r_p - max(d, r_i)) / (r_p - r_i)
+  time_penalty: 0.01
+  smoothness_penalty: 0.05 # x (|dv| / v_range + |dw| / w_range)
+  intimate_radius_m: 0.45  # d: edge-to-edge distance, robot disc to the nearest person's disc
+  personal_radius_m: 1.2

@@ -1,0 +1,250 @@
+"""`SocialNavEnv`: gymnasium navigation among people over the fake ARI's simulation (ROS-free).
+
+The env steps `ari_fake_robot.simulation.Simulation`, the very model the fake ARI node runs, with
+the robot description and base limits of the shipped ``ari.urdf`` and ``base.yaml``; episodes
+are scenarios of `rl_nav.scenarios` (or given ones). Settings: ``config/env.yaml``
+(`rl_nav.env_config`).
+
+Actions: ``"discrete"``: ``Discrete(28)``, the seed's (v, w) pairs (`actions.py`);
+``"continuous"``: ``Box(-1, 1, (2,))`` mapped onto v in [0 or min_linear, max_linear],
+w in [-max_angular, max_angular] of the base limits. A command holds for ``control.period_s``.
+
+Observation ``Dict``:
+
+- ``"grid"`` float32 (C, H, W), the local grid's layout (x forward = columns, y left = rows,
+  centred on the base): 0 = the simulated range sensor's occupancy (walls, furniture and people
+  as it sees them: 0.05 free, 0.95 occupied, 0.5 unknown), 1 = people's discs (1 inside), 2-3 =
+  their (vx, vy) in the robot frame / max_person_speed on their discs (optional);
+- ``"goal"`` float32 (distance_m, angle_rad) of the goal position in the robot frame.
+
+Reward per step (weights from ``reward``; d = edge-to-edge distance to the nearest person):
+
+    progress   +w (d_goal_before - d_goal_after)
+    success    +bonus when the goal is reached (terminates)
+    collision  -penalty when the base hit a wall, furniture or person (terminates)
+    intimate   -w clip((r_i - d) / r_i, 0, 1)
+    personal   -w clip((r_p - max(d, r_i)) / (r_p - r_i), 0, 1)
+    time       -w
+    smoothness -w (|dv| / v_range + |dw| / w_range), the change of command
+
+Example::
+
+    env = gymnasium.make("SpringSocialNav-v0", action="discrete")
+    obs, info = env.reset(seed=0)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+    info["reward_terms"], info["min_person_distance_m"], info["success"]
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import yaml
+from ari_fake_robot.local_grid import LocalGridConfig
+from ari_fake_robot.simulation import SimObservation, Simulation, SimulationConfig
+from gymnasium import spaces
+from spring_common.robot_model import BaseLimits, Frames, RobotModel
+
+from rl_nav.actions import N_DISCRETE_ACTIONS, continuous_to_velocity, discrete_to_velocity
+from rl_nav.env_config import EnvConfig, load_env_config
+from rl_nav.scenarios import Scenario, ScenarioConfig, generate_scenario
+
+BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
+
+
+def shipped_robot() -> tuple[RobotModel, BaseLimits]:
+    """ARI's description and base limits as shipped (``spring_bringup``)."""
+    try:
+        import rospkg
+        root = Path(rospkg.RosPack().get_path("spring_bringup"))
+    except Exception:  # no ROS environment: the source tree's copy
+        root = BRINGUP
+    model = RobotModel.from_urdf((root / "urdf" / "ari.urdf").read_text())
+    limits = BaseLimits.from_params(yaml.safe_load((root / "config/robot/base.yaml").read_text()))
+    return model, limits
+
+
+def wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+class SocialNavEnv(gym.Env):
+    """See the module docstring.
+
+    Args:
+        action: "discrete" or "continuous".
+        config: an EnvConfig, a path to an env.yaml, or None (the package's env.yaml).
+        scenario_config: the generator's settings for scenarios drawn at reset.
+        scenarios: a fixed list to draw from instead (e.g. `standard_evaluation_set`).
+        robot: (RobotModel, BaseLimits); default the shipped ones.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, action: str = "discrete", config: EnvConfig | str | Path | None = None,
+                 scenario_config: ScenarioConfig | None = None,
+                 scenarios: Sequence[Scenario] | None = None,
+                 robot: tuple[RobotModel, BaseLimits] | None = None) -> None:
+        if action not in ("discrete", "continuous"):
+            raise ValueError(f"action={action!r}: 'discrete' or 'continuous'")
+        self.cfg = config if isinstance(config, EnvConfig) else load_env_config(config)
+        self.model, self.limits = robot if robot is not None else shipped_robot()
+        self.action_kind = action
+        self.scenario_config = scenario_config
+        self.scenarios = list(scenarios) if scenarios is not None else None
+        o = self.cfg.observation
+        self.sim_config = SimulationConfig(local_grid=LocalGridConfig(
+            size_m=o.size_m, resolution_m=o.resolution_m, range_m=o.range_m))
+        self.cfg.check_rate(self.sim_config.rate_hz)
+        self.robot_radius_m = self.model.base_radius_m
+        self.person_radius_m = self.sim_config.people_sim.person_radius_m
+        self.v_min = self.limits.min_linear_mps if self.cfg.control.allow_reverse else 0.0
+        if action == "discrete":
+            self.action_space: spaces.Space = spaces.Discrete(N_DISCRETE_ACTIONS)
+        else:
+            self.action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
+        n = self.sim_config.local_grid.cells
+        self.observation_space = spaces.Dict({
+            "grid": spaces.Box(-1.0, 1.0, (self.cfg.n_channels, n, n), np.float32),
+            "goal": spaces.Box(np.array([0.0, -math.pi], np.float32),
+                               np.array([o.max_goal_distance_m, math.pi], np.float32)),
+        })
+        lg = self.sim_config.local_grid
+        centres = lg.origin + (np.arange(n) + 0.5) * lg.resolution_m
+        self._cell_x, self._cell_y = np.meshgrid(centres, centres)  # base frame, [row, col]
+        self.sim: Simulation | None = None
+        self.scenario: Scenario | None = None
+
+    # -- episodes ----------------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        """``options["scenario"]``: run that Scenario; else one drawn from ``np_random``."""
+        super().reset(seed=seed)
+        options = options or {}
+        if "scenario" in options:
+            scenario = options["scenario"]
+        elif self.scenarios is not None:
+            scenario = self.scenarios[int(self.np_random.integers(len(self.scenarios)))]
+        else:
+            scenario = generate_scenario(self.np_random, self.robot_radius_m,
+                                         self.scenario_config)
+        sim_seed = int(self.np_random.integers(2**31))
+        if self.sim is None:
+            self.sim = Simulation(self.sim_config, self.model, self.limits, Frames(),
+                                  scenario.world, seed=sim_seed)
+        else:
+            self.sim.reset(sim_seed, scenario.world)
+        self.sim.sync_people()  # the people's discs are obstacles from the first step
+        self.scenario = scenario
+        self.steps = 0
+        self.command = (0.0, 0.0)
+        self.collisions = 0
+        self.last = self.sim.observe(grid=True)
+        self.goal_distance = self.distance_to_goal(self.last.pose_map)
+        return self.observation(self.last), self.metrics(self.last, {}, False, False)
+
+    def step(self, action: Any) -> tuple[dict[str, np.ndarray], float, bool, bool, dict]:
+        if self.sim is None:
+            raise RuntimeError("step before reset")
+        v, w = self.to_velocity(action)
+        c = self.cfg.control
+        collisions = []
+        for k in range(c.substeps):
+            obs = self.sim.step(v, w, c.period_s / c.substeps, grid=k == c.substeps - 1)
+            collisions += obs.collisions
+        self.steps += 1
+        self.collisions += len(collisions)
+        collided = bool(collisions)
+        distance = self.distance_to_goal(obs.pose_map)
+        success = not collided and self.reached(obs.pose_map, distance)
+        terms = self.reward_terms(obs, distance, (v, w), collided, success)
+        self.goal_distance, self.command, self.last = distance, (v, w), obs
+        terminated = collided or success
+        truncated = not terminated and self.steps >= self.cfg.termination.max_steps
+        info = self.metrics(obs, terms, collided, success)
+        return self.observation(obs), float(sum(terms.values())), terminated, truncated, info
+
+    def to_velocity(self, action: Any) -> tuple[float, float]:
+        if self.action_kind == "discrete":
+            return discrete_to_velocity(int(action))
+        return continuous_to_velocity(action, self.v_min, self.limits.max_linear_mps,
+                                      self.limits.max_angular_radps)
+
+    # -- goal, reward ------------------------------------------------------------------------
+    def distance_to_goal(self, pose: Sequence[float]) -> float:
+        gx, gy, _ = self.scenario.goal
+        return math.hypot(gx - pose[0], gy - pose[1])
+
+    def reached(self, pose: Sequence[float], distance: float) -> bool:
+        t = self.cfg.termination
+        if distance > t.goal_tolerance_m:
+            return False
+        return (t.heading_tolerance_rad is None
+                or abs(wrap(self.scenario.goal[2] - pose[2])) <= t.heading_tolerance_rad)
+
+    def min_person_distance(self, obs: SimObservation) -> float:
+        """Edge-to-edge distance (m) of the robot's disc to the nearest person's (inf: nobody)."""
+        x, y, _ = obs.pose_map
+        d = [math.hypot(p.x - x, p.y - y) for p in obs.people]
+        return (min(d) - self.robot_radius_m - self.person_radius_m) if d else math.inf
+
+    def reward_terms(self, obs: SimObservation, distance: float, command: tuple[float, float],
+                     collided: bool, success: bool) -> dict[str, float]:
+        r = self.cfg.reward
+        d = self.min_person_distance(obs)
+        intimate = min(max((r.intimate_radius_m - d) / r.intimate_radius_m, 0.0), 1.0)
+        personal = min(max((r.personal_radius_m - max(d, r.intimate_radius_m))
+                           / (r.personal_radius_m - r.intimate_radius_m), 0.0), 1.0)
+        v_range = self.limits.max_linear_mps - self.v_min
+        w_range = 2 * self.limits.max_angular_radps
+        change = (abs(command[0] - self.command[0]) / v_range
+                  + abs(command[1] - self.command[1]) / w_range)
+        return {
+            "progress": r.progress * (self.goal_distance - distance),
+            "success": r.success_bonus if success else 0.0,
+            "collision": -r.collision_penalty if collided else 0.0,
+            "intimate": -r.intimate_penalty * intimate,
+            "personal": -r.personal_penalty * personal,
+            "time": -r.time_penalty,
+            "smoothness": -r.smoothness_penalty * change,
+        }
+
+    def metrics(self, obs: SimObservation, terms: dict[str, float], collided: bool,
+                success: bool) -> dict[str, Any]:
+        return {"reward_terms": terms, "distance_to_goal_m": self.goal_distance,
+                "min_person_distance_m": self.min_person_distance(obs), "collision": collided,
+                "collisions": self.collisions, "success": success, "steps": self.steps,
+                "command": self.command, "goal_kind": self.scenario.goal_kind}
+
+    # -- observation -------------------------------------------------------------------------
+    def observation(self, obs: SimObservation) -> dict[str, np.ndarray]:
+        o = self.cfg.observation
+        x, y, yaw = obs.pose_map
+        grid = np.zeros(self.observation_space["grid"].shape, np.float32)
+        local = obs.local_grid.astype(np.float32)
+        grid[0] = np.where(local < 0, 0.5, local / 100.0)
+        c, s = math.cos(yaw), math.sin(yaw)
+        if o.people_source == "true":
+            people = [(p.x, p.y, p.vx, p.vy) for p in obs.people]
+        else:
+            people = [(p.x, p.y, 0.0, 0.0) for p in obs.perceived]
+        res = self.sim_config.local_grid.resolution_m
+        reach = max(self.person_radius_m, res * math.sqrt(0.5))  # a person never vanishes
+        for px, py, vx, vy in people:
+            bx, by = c * (px - x) + s * (py - y), -s * (px - x) + c * (py - y)
+            disc = (self._cell_x - bx) ** 2 + (self._cell_y - by) ** 2 <= reach**2
+            grid[1][disc] = 1.0
+            if o.velocity_channels:
+                grid[2][disc] = np.clip((c * vx + s * vy) / o.max_person_speed_mps, -1, 1)
+                grid[3][disc] = np.clip((-s * vx + c * vy) / o.max_person_speed_mps, -1, 1)
+        gx, gy, _ = self.scenario.goal
+        distance = min(math.hypot(gx - x, gy - y), o.max_goal_distance_m)
+        angle = wrap(math.atan2(gy - y, gx - x) - yaw)
+        goal = np.array([distance, angle], np.float32)
+        goal[1] = np.clip(goal[1], np.float32(-math.pi), np.float32(math.pi))
+        return {"grid": grid, "goal": goal}

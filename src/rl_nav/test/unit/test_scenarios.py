@@ -1,0 +1,107 @@
+"""The scenario generator: reproducible from a seed, valid starts and goals, MPC approach poses."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from rl_nav.env import shipped_robot
+from rl_nav.scenarios import (
+    EVALUATION_CONFIG,
+    EVALUATION_SEEDS,
+    ScenarioConfig,
+    clearance_map,
+    generate_scenario,
+    scenario_social_states,
+    standard_evaluation_set,
+)
+from social_mpc_nav.approach import approach_pose
+from social_mpc_nav.social import GroupState, SocialParams
+
+from social_mpc_nav.config import ApproachParams
+
+
+@pytest.fixture(scope="module")
+def radius() -> float:
+    return shipped_robot()[0].base_radius_m
+
+
+def test_same_seed_same_scenario_other_seed_other(radius):
+    a, b = generate_scenario(11, radius), generate_scenario(11, radius)
+    assert a == b and a.goal == b.goal and a.world.robot_pose == b.world.robot_pose
+    assert generate_scenario(12, radius) != a
+    # a Generator in the same state gives the same draw too
+    assert generate_scenario(np.random.default_rng(11), radius).spec == a.spec
+
+
+def assert_valid(scenario, radius: float) -> None:
+    _, clearance = clearance_map(scenario.world.occupancy())
+    for x, y, *_ in (scenario.start, scenario.goal):
+        assert clearance(x, y) > radius, (scenario.seed, x, y)
+        for p in scenario.world.people:
+            assert math.dist((x, y), p.pose[:2]) > radius + 0.25, (scenario.seed, p.id)
+    assert math.dist(scenario.start[:2], scenario.goal[:2]) > 0.5
+
+
+@pytest.mark.parametrize("seed", range(25))
+def test_starts_and_goals_are_free(seed, radius):
+    scenario = generate_scenario(seed, radius)
+    assert_valid(scenario, radius)
+    assert len(scenario.world.people) <= 20
+
+
+def social_targets(scenario):
+    states = {s.id: s for s in scenario_social_states(scenario.world)}
+    groups = [GroupState.from_members(g.id, [states[m] for m in g.members])
+              for g in scenario.world.groups]
+    if scenario.goal_kind == "group":
+        target = next(g for g in groups if g.id == scenario.target_id)
+        members = [states[m] for m in target.members]
+    else:
+        target = states[scenario.target_id]
+        members = [target]
+    return target, members, groups, [s for s in states.values() if s not in members]
+
+
+@pytest.mark.parametrize("kind", ["person", "group"])
+def test_person_and_group_goals_are_the_mpc_approach_pose(kind, radius):
+    cfg = ScenarioConfig(goal_weights={kind: 1.0}, n_people=(3, 8))
+    for seed in range(3):
+        scenario = generate_scenario(seed, radius, cfg)
+        assert scenario.goal_kind == kind and scenario.target_id is not None
+        target, members, groups, others = social_targets(scenario)
+        # the same call as the generator's, with no obstacle test: the pose was free anyway
+        free_ok = approach_pose(target, members, groups, scenario.start[:2], ApproachParams(),
+                                SocialParams(), others, lambda x, y: True)
+        assert free_ok.pose is not None
+        # the generator's pose is a valid point of that approach circle, the nearest valid
+        # segment's centre when obstacles do not cut it
+        gx, gy, gyaw = scenario.goal
+        cx, cy = free_ok.centre
+        assert math.hypot(gx - cx, gy - cy) == pytest.approx(free_ok.radius_m, abs=1e-6)
+        assert gyaw == pytest.approx(math.atan2(cy - gy, cx - gx), abs=1e-9)
+        assert_valid(scenario, radius)
+
+
+def test_person_goal_equals_approach_pose_exactly(radius):
+    """With the generator's own free-space test the result is identical."""
+    cfg = ScenarioConfig(goal_weights={"person": 1.0}, n_people=(2, 4), n_boxes=(0, 0),
+                         chair_row_prob=0.0, divider_prob=0.0)
+    scenario = generate_scenario(5, radius, cfg)
+    target, members, groups, others = social_targets(scenario)
+    _, clearance = clearance_map(scenario.world.occupancy())
+    need = radius + cfg.robot_clearance_m
+    result = approach_pose(target, members, groups, scenario.start[:2], ApproachParams(),
+                           SocialParams(), others, lambda x, y: clearance(x, y) > need)
+    assert result.pose == pytest.approx(scenario.goal)
+
+
+def test_standard_evaluation_set(radius):
+    scenarios = standard_evaluation_set(radius)
+    assert [s.seed for s in scenarios] == list(EVALUATION_SEEDS) and len(scenarios) == 100
+    assert all(len(s.world.people) == 5 for s in scenarios)
+    motions = {p.motion.type for s in scenarios for p in s.world.people}
+    assert motions == {"static", "waypoints", "social_force"}
+    assert all(s.goal_kind == "pose" for s in scenarios)
+    assert scenarios[7] == generate_scenario(EVALUATION_SEEDS[7], radius, EVALUATION_CONFIG)

@@ -141,12 +141,11 @@ def _section(cls: type[T], data: Any, where: str) -> T:
             ok = (value is None and default is None) or (
                 isinstance(value, int | float) and not isinstance(value, bool)
                 and math.isfinite(value))
-            value = float(value) if value is not None else None
         else:
             ok = isinstance(value, type(default))
         if not ok:
             raise ValueError(f"{where}.{key}: {value!r} is not a valid {type(default).__name__}")
-        out[key] = value
+        out[key] = float(value) if isinstance(default, float) and value is not None else value
     return cls(**out)
 
 

@@ -8,5 +8,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>rospy</exec_depend>
   <depend>spring_common</depend>
+  <exec_depend>ari_fake_robot</exec_depend>
+  <exec_depend>social_mpc_nav</exec_depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -7,10 +7,11 @@ can be queued before the answer to ``registerSubscriber`` (naming none yet): the
 only the empty list and never connects. Seen here on a loaded machine: the interaction manager
 never received ``/behaviour/gesture/result`` (the server looked absent for good), a test never
 received ``/odom``. `SubscriptionRepair` asks the master, every ``period_s``, for the publishers
-of this node's subscriptions and gives rospy the list again for any topic with a publisher it has
-not been connected to at two checks in a row (a connection being made now is left alone), through
-the node's own ``publisherUpdate`` slave API; rospy connects only to the publishers it has no
-connection with.
+of this node's subscriptions, and connects the subscription itself (``requestTopic`` to the
+publisher, then rospy's TCPROS transport, as rospy's own connection thread does) to any publisher
+it has not been connected to at two checks in a row (a connection being made now is left alone).
+It goes around rospy's queue on purpose: a list queued there could hide a newer one, which is the
+race itself.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import xmlrpc.client
 import rosgraph
 import rospy
 from rospy.impl.registration import get_topic_manager
+from rospy.impl.tcpros import get_tcpros_handler
 
 REPAIR_PERIOD_S = 2.0
 
@@ -57,13 +59,28 @@ class SubscriptionRepair:
             uris = [u for u in (self._uri(node) for node in nodes) if u]
             missing = {(topic, u) for u in uris if not sub.has_connection(u)}
             unconnected |= missing
-            if missing & self._unconnected:  # still unconnected a period later
-                node_api = xmlrpc.client.ServerProxy(rospy.get_node_uri())
-                node_api.publisherUpdate("/master", topic, uris)
-                found += sorted(missing & self._unconnected)
+            for _, uri in sorted(missing & self._unconnected):  # still unconnected a period later
+                if not sub.has_connection(uri) and self._connect(topic, uri):
+                    found.append((topic, uri))
         self._unconnected = unconnected
         self.repaired += found
         return found
+
+    @staticmethod
+    def _connect(topic: str, uri: str) -> bool:
+        """What rospy's ``_connect_topic`` does: ask the publisher for a TCPROS channel, then
+        hand rospy the transport. False when the publisher does not answer (gone, refusing)."""
+        tcpros = get_tcpros_handler()
+        try:
+            code, _, params = xmlrpc.client.ServerProxy(uri).requestTopic(
+                rospy.get_name(), topic, tcpros.get_supported())
+        except (OSError, xmlrpc.client.Error):
+            return False
+        if code != 1:
+            return False
+        rospy.loginfo(f"ros_node: connected {topic} to {uri} (rospy had missed that publisher)")
+        tcpros.create_transport(topic, uri, params)
+        return True
 
     def _uri(self, node: str) -> str:
         """The node's URI now (not cached: a node restarted under its name has a new one)."""

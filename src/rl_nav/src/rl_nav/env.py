@@ -48,6 +48,7 @@ import yaml
 from ari_fake_robot.local_grid import LocalGridConfig
 from ari_fake_robot.simulation import SimObservation, Simulation, SimulationConfig
 from gymnasium import spaces
+from spring_common.people import wrap_angle
 from spring_common.robot_model import BaseLimits, Frames, RobotModel
 
 from rl_nav.actions import N_DISCRETE_ACTIONS, continuous_to_velocity, discrete_to_velocity
@@ -67,10 +68,6 @@ def shipped_robot() -> tuple[RobotModel, BaseLimits]:
     model = RobotModel.from_urdf((root / "urdf" / "ari.urdf").read_text())
     limits = BaseLimits.from_params(yaml.safe_load((root / "config/robot/base.yaml").read_text()))
     return model, limits
-
-
-def wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 class SocialNavEnv(gym.Env):
@@ -185,7 +182,7 @@ class SocialNavEnv(gym.Env):
         if distance > t.goal_tolerance_m:
             return False
         return (t.heading_tolerance_rad is None
-                or abs(wrap(self.scenario.goal[2] - pose[2])) <= t.heading_tolerance_rad)
+                or abs(wrap_angle(self.scenario.goal[2] - pose[2])) <= t.heading_tolerance_rad)
 
     def min_person_distance(self, obs: SimObservation) -> float:
         """Edge-to-edge distance (m) of the robot's disc to the nearest person's (inf: nobody)."""
@@ -244,7 +241,7 @@ class SocialNavEnv(gym.Env):
                 grid[3][disc] = np.clip((-s * vx + c * vy) / o.max_person_speed_mps, -1, 1)
         gx, gy, _ = self.scenario.goal
         distance = min(math.hypot(gx - x, gy - y), o.max_goal_distance_m)
-        angle = wrap(math.atan2(gy - y, gx - x) - yaw)
+        angle = wrap_angle(math.atan2(gy - y, gx - x) - yaw)
         goal = np.array([distance, angle], np.float32)
         goal[1] = np.clip(goal[1], np.float32(-math.pi), np.float32(math.pi))
         return {"grid": grid, "goal": goal}

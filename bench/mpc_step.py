@@ -34,18 +34,9 @@ import os
 # One CPU core, single-threaded XLA: set before jax is imported.
 os.environ.setdefault("XLA_FLAGS",
                       "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1")
-try:
-    os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[-1]})
-except (AttributeError, OSError):
-    pass
+from _workspace import ROOT  # noqa: E402 - first: one core, the sources on sys.path
 
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
-
-# Runs without a sourced workspace too: the packages' Python sources on the path.
-for _src in sorted((Path(__file__).resolve().parents[1] / "src").glob("*/src")):
-    if str(_src) not in sys.path:
-        sys.path.append(str(_src))
+# isort: split
 
 import argparse  # noqa: E402
 import math  # noqa: E402
@@ -68,7 +59,6 @@ from spring_common.world import World  # noqa: E402
 from social_mpc_nav import maps  # noqa: E402
 from social_mpc_nav.config import NavConfig, RobotBounds  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
 BRINGUP = ROOT / "src" / "spring_bringup"
 START = (-5.0, 1.0, 0.0)
 GOAL = (3.2, 0.0, 0.0)  # the doorway ("entrance")

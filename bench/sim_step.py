@@ -17,18 +17,9 @@ from __future__ import annotations
 
 import os
 
-try:  # one CPU core
-    os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[-1]})
-except (AttributeError, OSError):
-    pass
+from _workspace import ROOT  # noqa: E402 - first: one core, the sources on sys.path
 
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
-
-# Runs without a sourced workspace too: the packages' Python sources on the path.
-for _src in sorted((Path(__file__).resolve().parents[1] / "src").glob("*/src")):
-    if str(_src) not in sys.path:
-        sys.path.append(str(_src))
+# isort: split
 
 import argparse  # noqa: E402
 import math  # noqa: E402
@@ -42,7 +33,6 @@ from spring_common.world import World  # noqa: E402
 
 from ari_fake_robot.config import FakeAriConfig  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
 BRINGUP = ROOT / "src" / "spring_bringup"
 FAKE_ARI = ROOT / "src" / "ari_fake_robot" / "config" / "fake_ari.yaml"
 

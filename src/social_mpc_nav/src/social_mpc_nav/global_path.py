@@ -137,6 +137,22 @@ class GlobalPlanner:
             i = j
         return np.array(out) if out else points[-1:].copy()
 
+    def next_waypoint(self, mask: Grid, waypoints: np.ndarray, index: int,
+                      robot_xy: tuple[float, float]) -> int:
+        """The index of the waypoint to steer to from ``robot_xy``, given the current ``index``:
+        the farthest one within ``waypoint_max_m`` and in line of sight (else ``index``), moved on
+        by one once the robot is within ``waypoint_reached_m`` of it (never past the goal)."""
+        best = index
+        for i in range(len(waypoints) - 1, index - 1, -1):
+            if (math.hypot(*(waypoints[i] - robot_xy)) <= self.params.waypoint_max_m
+                    and self.visible(mask, robot_xy, tuple(waypoints[i]))):
+                best = i
+                break
+        if (best < len(waypoints) - 1
+                and math.hypot(*(waypoints[best] - robot_xy)) < self.params.waypoint_reached_m):
+            best += 1
+        return best
+
     def visible(self, mask: Grid, a_xy: tuple[float, float], b_xy: tuple[float, float]) -> bool:
         """Whether the segment a-b keeps the robot's radius from every obstacle."""
         grid, _, dist = self._prepare(mask)

@@ -527,18 +527,8 @@ class Navigator:
                 or obs.t_s - self.t_plan > self.cfg.planner.replan_period_s):
             self._plan(obs, final[:2])
         wps = self.path.waypoints
-        best = None
-        for i in range(len(wps) - 1, self.wp_index - 1, -1):
-            if (math.hypot(*(wps[i] - robot_xy)) <= self.cfg.planner.waypoint_max_m
-                    and self.planner.visible(obs.static_mask, robot_xy, tuple(wps[i]))):
-                best = i
-                break
-        if best is None:
-            best = self.wp_index
-        self.wp_index = best
-        if (best < len(wps) - 1
-                and math.hypot(*(wps[best] - robot_xy)) < self.cfg.planner.waypoint_reached_m):
-            self.wp_index = best + 1
+        self.wp_index = self.planner.next_waypoint(obs.static_mask, wps, self.wp_index,
+                                                   robot_xy)
         return float(wps[self.wp_index][0]), float(wps[self.wp_index][1])
 
     def _mpc_people(self, obs: Observation) -> np.ndarray:

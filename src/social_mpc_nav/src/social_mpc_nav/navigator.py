@@ -5,6 +5,9 @@ ROS-free: the node hands an `Observation` (time, robot pose, people, groups, map
 `Outcome` when the goal ends). Goals are validated by `Navigator.start`, which returns an
 `Outcome` at once for a bad one (unknown id, non-finite pose, goal in an obstacle, no map).
 
+The local controller that turns the current waypoint into a command is pluggable
+(`local_control`): the social MPC by default; everything else here holds for any of them.
+
 Modes:
 - GO_TO a pose: global path, line-of-sight waypoints, MPC; at the goal, turn in place to its yaw.
 - JOIN a person or group (GO_TO with a person/group target does the same): the approach pose
@@ -39,7 +42,8 @@ from social_mpc_nav.approach import ApproachResult, approach_pose
 from social_mpc_nav.config import NavConfig, RobotBounds
 from social_mpc_nav.global_path import GlobalPlanner, Path, PlanningError
 from social_mpc_nav.grid import Grid
-from social_mpc_nav.mpc import Problem, make_solver
+from social_mpc_nav.local_control import ControlInput, LocalController, MpcController
+from social_mpc_nav.mpc import Problem
 from social_mpc_nav.social import GroupState, PersonState, wrap_angle
 
 
@@ -148,13 +152,17 @@ class Progress:
 
 
 class Navigator:
-    """One goal at a time; `start`, then `step` at the control rate until an outcome."""
+    """One goal at a time; `start`, then `step` at the control rate until an outcome.
 
-    def __init__(self, config: NavConfig, bounds: RobotBounds):
+    ``controller``: the local controller (`local_control.LocalController`) that turns the
+    current waypoint into a command; default the social MPC (`local_control.MpcController`).
+    """
+
+    def __init__(self, config: NavConfig, bounds: RobotBounds,
+                 controller: LocalController | None = None):
         self.cfg, self.bounds = config, bounds
         self.planner = GlobalPlanner(config.planner, bounds.radius_m)
-        self.solver = make_solver(config.mpc, config.social, bounds,
-                                  config.modes.intimate_radius_m)
+        self.controller = controller if controller is not None else MpcController(config, bounds)
         self.goal: Goal | None = None
         self.u_prev = np.zeros(2)
         self.memory: dict[str, tuple[float, PersonState]] = {}
@@ -176,13 +184,12 @@ class Navigator:
         self.target_state: PersonState | None = None
         self.progress = Progress()
         self.t_stale = None
-        self.last_problem: Problem | None = None  # the MPC's latest problem (for the maps)
 
     def start(self, goal: Goal, obs: Observation) -> Outcome | None:
         """Validate and accept ``goal``; an `Outcome` (and no goal) if it is rejected."""
         self.goal = None
         self._reset_goal_state()
-        self.solver.reset()
+        self.controller.reset()
         # people seen within memory_s count, across goals too: a person just out of the camera's
         # view (the robot turned to talk to someone else) is still a valid target
         obs = self._remember(obs)
@@ -212,7 +219,13 @@ class Navigator:
 
     def cancel(self) -> None:
         self.goal = None
-        self.last_problem = None
+        self.controller.reset()
+
+    @property
+    def last_problem(self) -> Problem | None:
+        """The MPC's latest problem while a goal runs (the node's maps show its people); None
+        with another controller."""
+        return getattr(self.controller, "last_problem", None)
 
     def _last_sighting(self, goal: Goal, now_s: float) -> tuple[float, PersonState | None]:
         """When the goal's person (or a member of its group) was last seen, and how."""
@@ -343,21 +356,12 @@ class Navigator:
             status = Status.INVALID_GOAL if err.kind == "invalid" else Status.UNREACHABLE
             return self._end(status, str(err), dist)
         is_final = math.hypot(target[0] - final[0], target[1] - final[1]) < 1e-6
-        mpc_goal = np.array([target[0], target[1], final[2],
-                             1.0 if (is_final and heading) else 0.0])
-        people = self._mpc_people(obs)
-        groups = self._mpc_groups(obs)
-        problem = Problem(np.asarray(obs.robot, float), self.u_prev.copy(), mpc_goal, people,
-                          groups, obs.obstacles)
-        self.last_problem = problem
-        sol = self.solver.solve(problem)
-        if not np.all(np.isfinite(sol.controls)):
-            bad = int(np.sum(~np.isfinite(sol.controls)))
-            self.solver.reset()  # never warm-start from it
-            return self._end(Status.FAILED, f"the MPC ({self.cfg.mpc.solver} solver) returned "
-                             f"{bad} non-finite controls (first {tuple(sol.controls[0])}); "
-                             "stopped", dist)
-        v, w = sol.controls[0]
+        v, w = self.controller.control(self._control_input(obs, target, final,
+                                                           is_final and heading))
+        if not (math.isfinite(v) and math.isfinite(w)):
+            return self._end(Status.FAILED, f"the {self.controller.name} returned a non-finite "
+                             f"command ({v}, {w}); stopped", dist)
+        v, w = self.bounds.clamp(v, w)  # the safety check predicts with a feasible speed
         v = self._guide_limit(obs, v)
         v = self._safety(obs, v, w)
         return self._command(v, w, dist, phase="moving")
@@ -369,7 +373,7 @@ class Navigator:
 
     def _end(self, status: Status, message: str, distance: float = math.nan) -> Command:
         self.goal = None
-        self.last_problem = None
+        self.controller.reset()
         cmd = self._stop(distance, phase="done")
         cmd.outcome = Outcome(status, message)
         return cmd
@@ -531,30 +535,16 @@ class Navigator:
                                                    robot_xy)
         return float(wps[self.wp_index][0]), float(wps[self.wp_index][1])
 
-    def _mpc_people(self, obs: Observation) -> np.ndarray:
-        """The people nearest to the robot (at most ``max_people``), packed; in JOIN, the target's
-        personal spaces are weakened near the approach pose so the robot can arrive there."""
-        rx, ry = obs.robot[:2]
-        people = sorted(obs.people.values(), key=lambda p: math.hypot(p.x - rx, p.y - ry))
-        people = people[: self.cfg.mpc.max_people]
-        packed = social.pack_people(people, self.cfg.mpc.max_people, self.cfg.social.sitting_scale)
-        release = self._release_targets(obs)
-        for i, p in enumerate(people):
-            if p.id in release:
-                packed[i, social.PMASK] = self.cfg.modes.join_target_weight
-        return packed
-
-    def _mpc_groups(self, obs: Observation) -> np.ndarray:
-        rx, ry = obs.robot[:2]
-        groups = sorted(self._all_groups(obs), key=lambda g: math.hypot(g.cx - rx, g.cy - ry))
-        groups = groups[: self.cfg.mpc.max_groups]
-        packed = social.pack_groups(groups, self.cfg.mpc.max_groups,
-                                    self.cfg.social.group_sigma_scale)
-        if self.goal.target == Target.GROUP and self._release_targets(obs):
-            for i, g in enumerate(groups):
-                if g.id == self.goal.target_id:
-                    packed[i, social.GMASK] = self.cfg.modes.join_target_weight
-        return packed
+    def _control_input(self, obs: Observation, waypoint: tuple[float, float],
+                       final: tuple[float, float, float], use_heading: bool) -> ControlInput:
+        """The local controller's question; released: see `_release_targets`."""
+        released = self._release_targets(obs)
+        groups = frozenset({self.goal.target_id} if self.goal.target == Target.GROUP and released
+                           else ())
+        return ControlInput(obs.t_s, tuple(obs.robot), tuple(self.u_prev), waypoint, final,
+                            use_heading, tuple(obs.people.values()),
+                            tuple(self._all_groups(obs)), frozenset(released), groups,
+                            obs.static_mask, obs.obstacles)
 
     def _release_targets(self, obs: Observation) -> set[str]:
         """Ids whose spaces weaken near the end: the JOIN target (person or group members), and

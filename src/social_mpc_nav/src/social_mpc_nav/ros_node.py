@@ -9,6 +9,10 @@ global path ``~path`` (nav_msgs/Path, empty when no goal runs), both latched.
 
 Callbacks only store messages; the map timer rebuilds the obstacle cost; the action's execute
 thread runs the control loop. Errors in a goal abort it with a message; the node keeps running.
+
+The local controller is injected (``make_controller``, default the social MPC), so that another
+controller (``rl_nav``'s policy) serves the same action with this very node: `serve` builds and
+spins it under whatever name ``init_node`` gave.
 """
 
 from __future__ import annotations
@@ -16,6 +20,7 @@ from __future__ import annotations
 import math
 import threading
 import traceback
+from collections.abc import Callable, Mapping
 
 import actionlib
 import numpy as np
@@ -34,6 +39,7 @@ from spring_common.ros_tf import TF_ERRORS, lookup_pose2d, yaw_of
 from social_mpc_nav import maps, social
 from social_mpc_nav.config import NavConfig, RobotBounds
 from social_mpc_nav.grid import Grid, occupied_mask
+from social_mpc_nav.local_control import LocalController, MpcController
 from social_mpc_nav.navigator import (
     Goal,
     Mode,
@@ -75,16 +81,31 @@ def grid_to_msg(grid: Grid, values: np.ndarray, frame: str, stamp) -> OccupancyG
     return msg
 
 
-class SocialMpcNode:
-    """Owns the subscribers, publishers, the action server and the `Navigator`."""
+ControllerFactory = Callable[[NavConfig, RobotBounds, Mapping], LocalController]
 
-    def __init__(self) -> None:
+
+def mpc_controller(config: NavConfig, bounds: RobotBounds, _params: Mapping) -> MpcController:
+    """The default ``make_controller``: the social MPC."""
+    return MpcController(config, bounds)
+
+
+class SocialMpcNode:
+    """Owns the subscribers, publishers, the action server and the `Navigator`.
+
+    ``make_controller(config, bounds, params)`` builds the local controller from the node's
+    configuration and its private parameters (``params``, the raw ``~`` mapping, for the
+    controller's own keys); it may raise ValueError naming a bad parameter.
+    """
+
+    def __init__(self, make_controller: ControllerFactory = mpc_controller) -> None:
         params = rospy.get_param("~", {})
         self.cfg = NavConfig.from_params({k: v for k, v in params.items() if isinstance(v, dict)})
         model = load_robot_model()
         self.bounds = RobotBounds.from_robot(load_base_limits(), model.base_radius_m)
         self.frames = load_frames()
-        self.navigator = Navigator(self.cfg, self.bounds)
+        self.name = rospy.get_name().lstrip("/")
+        self.navigator = Navigator(self.cfg, self.bounds,
+                                   make_controller(self.cfg, self.bounds, params))
         # this node is the role "navigation" of /robot/ownership and drives the base (nav_vel);
         # raises ValueError (the node stops naming it) when /robot/ownership is not loaded
         self.claims = PartClaims("navigation")
@@ -107,14 +128,14 @@ class SocialMpcNode:
         self._shown: tuple = (None, None)  # (final pose, path) last published
         rospy.Subscriber("/map", OccupancyGrid, self._on_map, queue_size=1)
         rospy.Subscriber("/slam/grid_map", OccupancyGrid, self._on_local, queue_size=1)
-        self._warm_up()
+        self.navigator.controller.warm_up()
         self.server = actionlib.SimpleActionServer("/behaviour/navigate", NavigateAction,
                                                    execute_cb=self._execute, auto_start=False)
         self.server.start()
         rospy.Timer(rospy.Duration(1.0 / self.cfg.node.map_rate_hz), self._on_map_timer)
         rospy.Timer(rospy.Duration(1.0 / self.cfg.node.rate_hz), self._on_idle_timer)
         b = self.bounds
-        rospy.loginfo(f"social_mpc: ready ({self.cfg.mpc.solver} solver, base radius "
+        rospy.loginfo(f"{self.name}: ready ({self.navigator.controller.name}, base radius "
                       f"{b.radius_m:.2f} m, v in [{b.v_min}, {b.v_max}])")
 
     # -- inputs ----------------------------------------------------------------------------
@@ -125,7 +146,7 @@ class SocialMpcNode:
                 raise ValueError(f"/map must be axis-aligned in '{self.frames.map}' "
                                  f"(frame '{msg.header.frame_id}', yaw {yaw:.3f})")
         except ValueError as err:
-            rospy.logerr_throttle(5.0, f"social_mpc: ignoring /map: {err}")
+            rospy.logerr_throttle(5.0, f"{self.name}: ignoring /map: {err}")
             return
         mask = Grid(occupied_mask(grid.data), grid.origin_x, grid.origin_y, grid.resolution_m)
         cost = maps.static_obstacles(mask, self.margin_m)
@@ -134,7 +155,7 @@ class SocialMpcNode:
         dilated = maps.dilated(mask, self.bounds.radius_m)
         self.map_pubs["global_map"].publish(grid_to_msg(mask, 100.0 * dilated.data,
                                                         self.frames.map, rospy.Time.now()))
-        rospy.loginfo(f"social_mpc: map {grid.data.shape[1]}x{grid.data.shape[0]} at "
+        rospy.loginfo(f"{self.name}: map {grid.data.shape[1]}x{grid.data.shape[0]} at "
                       f"{grid.resolution_m:.3f} m")
 
     def _on_local(self, msg: OccupancyGrid) -> None:
@@ -176,7 +197,7 @@ class SocialMpcNode:
             frame = msg.header.frame_id or self.frames.base
             t = self.tf_buffer.lookup_transform(self.frames.map, frame, rospy.Time(0))
         except (ValueError, *TF_ERRORS) as err:
-            rospy.logwarn_throttle(5.0, f"social_mpc: ignoring /slam/grid_map: {err}")
+            rospy.logwarn_throttle(5.0, f"{self.name}: ignoring /slam/grid_map: {err}")
             return np.zeros(like.shape, bool)
         tr = t.transform
         fx, fy, fyaw = tr.translation.x, tr.translation.y, yaw_of(tr.rotation)
@@ -191,7 +212,7 @@ class SocialMpcNode:
         try:
             self._update_maps()
         except Exception as err:  # noqa: BLE001 - a map update must never kill the node
-            rospy.logerr_throttle(5.0, f"social_mpc: map update failed: {err}")
+            rospy.logerr_throttle(5.0, f"{self.name}: map update failed: {err}")
 
     def _update_maps(self) -> None:
         """The MPC's obstacle cost (static and dynamic obstacles) and the /slam/* maps."""
@@ -223,7 +244,7 @@ class SocialMpcNode:
             groups = social.pack_groups(self.navigator._all_groups(obs),
                                         max(len(obs.groups), 1),
                                         self.cfg.social.group_sigma_scale)
-        reach = self.navigator.solver.obj.reach
+        reach = self.cfg.modes.intimate_radius_m + self.margin_m  # the MPC's intimate disks
         local = maps.local_maps(robot, win_mask, dyn, obstacles, people, groups,
                                 self.cfg.social, self.bounds.radius_m, self.margin_m, reach,
                                 self.cfg.node.local_map_size_m)
@@ -237,7 +258,7 @@ class SocialMpcNode:
         (the caller aborts the goal)."""
         ok = math.isfinite(v) and math.isfinite(w)
         if not ok:
-            rospy.logerr_throttle(1.0, f"social_mpc: non-finite command (v={v}, omega={w}): "
+            rospy.logerr_throttle(1.0, f"{self.name}: non-finite command (v={v}, omega={w}): "
                                   "sending zero instead")
             v, w = 0.0, 0.0
         msg = Twist()
@@ -252,18 +273,7 @@ class SocialMpcNode:
                 try:
                     self.navigator.see(self.observe())  # a goal may name someone just unseen
                 except Exception as err:  # noqa: BLE001 - the idle timer must never die
-                    rospy.logwarn_throttle(5.0, f"social_mpc: idle observation failed: {err}")
-
-    def _warm_up(self) -> None:
-        """Compile the MPC before the first goal (a solve on an empty scene)."""
-        from social_mpc_nav.mpc import Problem  # noqa: PLC0415
-
-        grid = Grid(np.zeros((40, 40), np.float32), -1.0, -1.0, 0.05)
-        self.navigator.solver.solve(Problem(
-            np.zeros(3), np.zeros(2), np.array([1.0, 0.0, 0.0, 0.0]),
-            social.pack_people([], self.cfg.mpc.max_people),
-            social.pack_groups([], self.cfg.mpc.max_groups), grid))
-        self.navigator.solver.reset()
+                    rospy.logwarn_throttle(5.0, f"{self.name}: idle observation failed: {err}")
 
     def _show_plan(self, final, path) -> None:
         """Publish the final pose and the global path when they change (an empty path: none)."""
@@ -327,7 +337,7 @@ class SocialMpcNode:
 
     def _finish(self, outcome: Outcome, distance: float, t0: float) -> None:
         result = self._result(outcome, distance, t0)
-        end_goal(self.server, "social_mpc", outcome.status.name, result, outcome.message)
+        end_goal(self.server, self.name, outcome.status.name, result, outcome.message)
 
     def _execute(self, msg: NavigateGoal) -> None:
         t0 = rospy.get_time()
@@ -342,7 +352,7 @@ class SocialMpcNode:
                 rejected = self.navigator.start(goal, obs)
             if rejected is not None:
                 return self._finish(rejected, distance, t0)
-            rospy.loginfo(f"social_mpc: goal {goal.mode.name} {goal.target.name} "
+            rospy.loginfo(f"{self.name}: goal {goal.mode.name} {goal.target.name} "
                           f"'{goal.target_id}' pose {tuple(round(v, 2) for v in goal.pose)}")
             self.claims.claim(["base"], describe_goal(goal))
             rate = rospy.Rate(self.cfg.node.rate_hz)
@@ -372,7 +382,7 @@ class SocialMpcNode:
             self.navigator.cancel()
             self._finish(Outcome(Status.FAILED, "node shutting down"), distance, t0)
         except Exception as err:  # noqa: BLE001 - a bad goal must never kill the node
-            rospy.logerr(f"social_mpc: goal failed: {traceback.format_exc()}")
+            rospy.logerr(f"{self.name}: goal failed: {traceback.format_exc()}")
             self.navigator.cancel()
             self.publish_cmd(0.0, 0.0)
             if self.server.is_active():
@@ -385,11 +395,16 @@ class SocialMpcNode:
             self.active = False
 
 
-def main() -> None:
-    init_node("social_mpc")
+def serve(make_controller: ControllerFactory = mpc_controller) -> None:
+    """Build the node (after ``init_node``) and spin; a bad configuration stops it, named."""
     try:
-        SocialMpcNode()
+        SocialMpcNode(make_controller)
     except (ValueError, RuntimeError) as err:
-        rospy.logfatal(f"social_mpc: {err}")
+        rospy.logfatal(f"{rospy.get_name().lstrip('/')}: {err}")
         raise SystemExit(1) from err
     rospy.spin()
+
+
+def main() -> None:
+    init_node("social_mpc")
+    serve()

@@ -234,14 +234,14 @@ def test_non_finite_mpc_controls_stop_the_robot_and_fail_the_goal(config, bounds
     obs = Observation(0.0, (-3.0, 0.0, 0.0), {}, {}, *hall)
     assert nav.start(Goal(Target.POSE, Mode.GO_TO, pose=(3.0, 0.0, 0.0)), obs) is None
     assert nav.step(obs).v > 0.0  # moving, so that a stop is a change
-    real = nav.solver.solve
+    real = nav.controller.solver.solve
 
     def broken(problem):
         sol = real(problem)
         sol.controls[0] = (0.3, bad)
         return sol
 
-    nav.solver.solve = broken
+    nav.controller.solver.solve = broken
     cmd = nav.step(Observation(DT, (-3.0, 0.0, 0.0), {}, {}, *hall))
     assert (cmd.v, cmd.omega) == (0.0, 0.0)
     assert cmd.outcome is not None and cmd.outcome.status == Status.FAILED, cmd

@@ -7,7 +7,10 @@ control:
 observation:
   size_m: 6.4              # robot-centric grid side (m); with resolution 0.1 -> 64 x 64
   resolution_m: 0.1
-  range_m: 3.2             # simulated range sensor for channel 0 (ray casting cost ~ range^2/res)
+  obstacles: static_map    # channel 0: a crop of the static map, or range_sensor (the simulated
+                           # local grid, as /slam/grid_map; ray casting, about 5x slower)
+  range_m: 3.2             # the range sensor's range (ray casting cost ~ range^2/res)
+  goal: waypoint           # the goal input: the global path's waypoint (as the MPC's), or final
   people_source: "true"    # "true" (simulated people) or "perceived" (head camera tracks)
   velocity_channels: true  # channels 2-3: people's vx, vy in the robot frame (needs "true")
   max_person_speed_mps: 1.5

@@ -51,8 +51,13 @@ from gymnasium import spaces
 from spring_common.people import wrap_angle
 from spring_common.robot_model import BaseLimits, Frames, RobotModel
 
+from social_mpc_nav.config import PlannerParams
+from social_mpc_nav.global_path import GlobalPlanner, PlanningError
+from social_mpc_nav.grid import Grid
+
 from rl_nav.actions import N_DISCRETE_ACTIONS, continuous_to_velocity, discrete_to_velocity
 from rl_nav.env_config import EnvConfig, load_env_config
+from rl_nav.observation import ObservationBuilder
 from rl_nav.scenarios import Scenario, ScenarioConfig, generate_scenario
 
 BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
@@ -111,9 +116,12 @@ class SocialNavEnv(gym.Env):
             "goal": spaces.Box(np.array([0.0, -math.pi], np.float32),
                                np.array([o.max_goal_distance_m, math.pi], np.float32)),
         })
-        lg = self.sim_config.local_grid
-        centres = lg.origin + (np.arange(n) + 0.5) * lg.resolution_m
-        self._cell_x, self._cell_y = np.meshgrid(centres, centres)  # base frame, [row, col]
+        # what the base can cover in one step: the progress term's bound (a replanned path or a
+        # skipped waypoint changes the route distance without any motion)
+        self.max_step_m = 1.5 * self.limits.max_linear_mps * self.cfg.control.period_s
+        self.builder = ObservationBuilder(o, self.person_radius_m)
+        self.range_sensor = o.obstacles == "range_sensor"
+        self.planner = GlobalPlanner(PlannerParams(), self.robot_radius_m)
         self.sim: Simulation | None = None
         self.scenario: Scenario | None = None
 
@@ -141,8 +149,12 @@ class SocialNavEnv(gym.Env):
         self.steps = 0
         self.command = (0.0, 0.0)
         self.collisions = 0
-        self.last = self.sim.observe(grid=True)
-        self.goal_distance = self.distance_to_goal(self.last.pose_map)
+        occupancy = scenario.world.occupancy()
+        self.static_mask = Grid(occupancy.data >= 50, occupancy.origin_x, occupancy.origin_y,
+                                occupancy.resolution_m)
+        self.last = self.sim.observe(grid=self.range_sensor)
+        self.plan(self.last.pose_map)
+        self.goal_distance = self.route_distance(self.last.pose_map)
         return self.observation(self.last), self.metrics(self.last, {}, False, False)
 
     def step(self, action: Any) -> tuple[dict[str, np.ndarray], float, bool, bool, dict]:
@@ -152,13 +164,14 @@ class SocialNavEnv(gym.Env):
         c = self.cfg.control
         collisions = []
         for k in range(c.substeps):
-            obs = self.sim.step(v, w, c.period_s / c.substeps, grid=k == c.substeps - 1)
+            obs = self.sim.step(v, w, c.period_s / c.substeps,
+                                grid=self.range_sensor and k == c.substeps - 1)
             collisions += obs.collisions
         self.steps += 1
         self.collisions += len(collisions)
         collided = bool(collisions)
-        distance = self.distance_to_goal(obs.pose_map)
-        success = not collided and self.reached(obs.pose_map, distance)
+        distance = self.route_distance(obs.pose_map)
+        success = not collided and self.reached(obs.pose_map, self.distance_to_goal(obs.pose_map))
         terms = self.reward_terms(obs, distance, (v, w), collided, success)
         self.goal_distance, self.command, self.last = distance, (v, w), obs
         terminated = collided or success
@@ -176,6 +189,40 @@ class SocialNavEnv(gym.Env):
     def distance_to_goal(self, pose: Sequence[float]) -> float:
         gx, gy, _ = self.scenario.goal
         return math.hypot(gx - pose[0], gy - pose[1])
+
+    def plan(self, pose: Sequence[float]) -> None:
+        """The global path from ``pose`` (the MPC's planner, replanned at its period); without
+        one (the planner found none), the final goal serves as the only waypoint."""
+        goal_xy = tuple(self.scenario.goal[:2])
+        try:
+            self.waypoints = self.planner.plan(self.static_mask, tuple(pose[:2]),
+                                               goal_xy).waypoints
+        except PlanningError:
+            self.waypoints = np.array([goal_xy], float)
+        self.wp_index = 0
+        self.t_plan = self.steps * self.cfg.control.period_s
+
+    def waypoint(self, pose: Sequence[float]) -> tuple[float, float]:
+        """The waypoint the MPC would steer to from ``pose`` (`GlobalPlanner.next_waypoint`).
+        The world's walls do not move, so the path is replanned only when the robot has lost
+        sight of its waypoint (at most once per ``replan_period_s``), not periodically."""
+        xy = tuple(pose[:2])
+        self.wp_index = self.planner.next_waypoint(self.static_mask, self.waypoints,
+                                                   self.wp_index, xy)
+        t_s = self.steps * self.cfg.control.period_s
+        if (t_s - self.t_plan >= self.planner.params.replan_period_s and not
+                self.planner.visible(self.static_mask, xy, tuple(self.waypoints[self.wp_index]))):
+            self.plan(pose)
+            self.wp_index = self.planner.next_waypoint(self.static_mask, self.waypoints, 0, xy)
+        return tuple(self.waypoints[self.wp_index])
+
+    def route_distance(self, pose: Sequence[float]) -> float:
+        """Distance to the goal along the path: to the current waypoint, then waypoint to
+        waypoint (the progress reward; straight-line progress would pull into walls)."""
+        wx, wy = self.waypoint(pose)
+        rest = self.waypoints[self.wp_index:]
+        return (math.hypot(wx - pose[0], wy - pose[1])
+                + float(np.linalg.norm(np.diff(rest, axis=0), axis=1).sum()))
 
     def reached(self, pose: Sequence[float], distance: float) -> bool:
         t = self.cfg.termination
@@ -202,7 +249,8 @@ class SocialNavEnv(gym.Env):
         change = (abs(command[0] - self.command[0]) / v_range
                   + abs(command[1] - self.command[1]) / w_range)
         return {
-            "progress": r.progress * (self.goal_distance - distance),
+            "progress": r.progress * float(np.clip(self.goal_distance - distance,
+                                                   -self.max_step_m, self.max_step_m)),
             "success": r.success_bonus if success else 0.0,
             "collision": -r.collision_penalty if collided else 0.0,
             "intimate": -r.intimate_penalty * intimate,
@@ -221,27 +269,14 @@ class SocialNavEnv(gym.Env):
     # -- observation -------------------------------------------------------------------------
     def observation(self, obs: SimObservation) -> dict[str, np.ndarray]:
         o = self.cfg.observation
-        x, y, yaw = obs.pose_map
-        grid = np.zeros(self.observation_space["grid"].shape, np.float32)
-        local = obs.local_grid.astype(np.float32)
-        grid[0] = np.where(local < 0, 0.5, local / 100.0)
-        c, s = math.cos(yaw), math.sin(yaw)
         if o.people_source == "true":
             people = [(p.x, p.y, p.vx, p.vy) for p in obs.people]
         else:
             people = [(p.x, p.y, 0.0, 0.0) for p in obs.perceived]
-        res = self.sim_config.local_grid.resolution_m
-        reach = max(self.person_radius_m, res * math.sqrt(0.5))  # a person never vanishes
-        for px, py, vx, vy in people:
-            bx, by = c * (px - x) + s * (py - y), -s * (px - x) + c * (py - y)
-            disc = (self._cell_x - bx) ** 2 + (self._cell_y - by) ** 2 <= reach**2
-            grid[1][disc] = 1.0
-            if o.velocity_channels:
-                grid[2][disc] = np.clip((c * vx + s * vy) / o.max_person_speed_mps, -1, 1)
-                grid[3][disc] = np.clip((-s * vx + c * vy) / o.max_person_speed_mps, -1, 1)
-        gx, gy, _ = self.scenario.goal
-        distance = min(math.hypot(gx - x, gy - y), o.max_goal_distance_m)
-        angle = wrap_angle(math.atan2(gy - y, gx - x) - yaw)
-        goal = np.array([distance, angle], np.float32)
-        goal[1] = np.clip(goal[1], np.float32(-math.pi), np.float32(math.pi))
-        return {"grid": grid, "goal": goal}
+        sensed = None
+        if self.range_sensor:
+            local = obs.local_grid.astype(np.float32)
+            sensed = np.where(local < 0, 0.5, local / 100.0)
+        target = (self.waypoints[self.wp_index] if o.goal == "waypoint"
+                  else self.scenario.goal[:2])
+        return self.builder.build(obs.pose_map, self.static_mask, people, target, sensed)

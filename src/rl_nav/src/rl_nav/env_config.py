@@ -17,6 +17,8 @@ import yaml
 
 DEFAULT_PATH = Path(__file__).resolve().parents[2] / "config" / "env.yaml"
 PEOPLE_SOURCES = ("true", "perceived")
+OBSTACLE_SOURCES = ("static_map", "range_sensor")
+GOAL_POINTS = ("waypoint", "final")
 T = TypeVar("T")
 
 
@@ -32,12 +34,16 @@ class ControlConfig:
 
 @dataclass(frozen=True)
 class ObservationConfig:
-    """The robot-centric grid: ``size_m`` square at ``resolution_m`` (64 x 64 by default), the
-    simulated range sensor's ``range_m``; people channels from ground truth or perception."""
+    """The robot-centric grid: ``size_m`` square at ``resolution_m`` (64 x 64 by default);
+    channel 0 from the static map (what the robot's /map gives) or the simulated range sensor
+    (``range_m``); people channels from ground truth or perception; the goal input is the global
+    path's waypoint or the final goal (`rl_nav.observation`)."""
 
     size_m: float = 6.4
     resolution_m: float = 0.1
+    obstacles: str = "static_map"     # or "range_sensor" (the local grid; about 5x slower)
     range_m: float = 3.2
+    goal: str = "waypoint"            # or "final"
     people_source: str = "true"       # "true": simulated people; "perceived": the camera's tracks
     velocity_channels: bool = True    # channels 2-3: people's (vx, vy) in the robot frame
     max_person_speed_mps: float = 1.5  # velocity channels are v / this, clipped to [-1, 1]
@@ -81,6 +87,9 @@ class EnvConfig:
             _require(getattr(o, name) > 0, f"observation.{name} must be > 0")
         _require(o.people_source in PEOPLE_SOURCES,
                  f"observation.people_source: {o.people_source!r} not in {PEOPLE_SOURCES}")
+        _require(o.obstacles in OBSTACLE_SOURCES,
+                 f"observation.obstacles: {o.obstacles!r} not in {OBSTACLE_SOURCES}")
+        _require(o.goal in GOAL_POINTS, f"observation.goal: {o.goal!r} not in {GOAL_POINTS}")
         _require(not (o.velocity_channels and o.people_source == "perceived"),
                  "observation: velocity_channels need people_source 'true' (tracks carry no "
                  "velocity)")

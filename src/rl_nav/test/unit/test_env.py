@@ -23,6 +23,10 @@ from spring_common.world import World
 import rl_nav
 
 SMALL = EnvConfig(observation=ObservationConfig(size_m=3.2, resolution_m=0.1, range_m=1.6))
+SENSED = dataclasses.replace(SMALL, observation=dataclasses.replace(
+    SMALL.observation, obstacles="range_sensor"))
+FINAL = dataclasses.replace(SMALL, observation=dataclasses.replace(SMALL.observation,
+                                                                   goal="final"))
 FEW = ScenarioConfig(n_people=(2, 3))
 STOP = 3                                                   # v = 0, w = 0
 FORWARD = int(np.flatnonzero((discrete_actions() == [0.4, 0.0]).all(axis=1))[0])
@@ -175,7 +179,7 @@ def test_changing_the_command_costs_smoothness_and_time_always_costs(robot):
 
 
 def test_goal_observation_is_the_geometry(robot):
-    env = make_env(robot)
+    env = make_env(robot, config=FINAL)
     obs, _ = env.reset(seed=0, options={"scenario": scenario((3.0, 4.0, 0.0),
                                                              robot_pose=(0.0, 0.0, 0.3))})
     assert obs["goal"][0] == pytest.approx(5.0, abs=1e-5)
@@ -185,8 +189,49 @@ def test_goal_observation_is_the_geometry(robot):
     assert obs in env.observation_space
 
 
-def test_person_in_front_appears_at_the_right_cell(robot):
+def test_goal_input_is_the_waypoint_of_the_global_path(robot):
     env = make_env(robot)
+    waypoint_max = env.planner.params.waypoint_max_m
+    # open room: the waypoint lies on the straight line, at most waypoint_max_m ahead
+    obs, _ = env.reset(seed=0, options={"scenario": scenario((4.0, 3.0, 0.0))})
+    assert obs["goal"][0] == pytest.approx(waypoint_max, abs=0.15)
+    # (a path point of the planner's steepest descent, which bends towards the diagonals)
+    assert obs["goal"][1] == pytest.approx(math.atan2(3.0, 4.0), abs=0.2)
+    # a wall across the room with a door at y in [2, 3]: the input points at the door, not
+    # through the wall at the goal behind it
+    wall = {"points": [[1.5, -5.0], [1.5, 2.0]]}
+    obs, _ = env.reset(seed=0, options={"scenario": scenario((3.5, 0.0, 0.0), walls=[wall])})
+    assert obs["goal"][1] > 0.6
+    assert env.route_distance(env.last.pose_map) > 3.5 + 1.0  # the way round, not 3.5 m
+    # the route distance shrinks as the robot drives towards the waypoint
+    before = env.route_distance(env.last.pose_map)
+    for _ in range(8):
+        obs, *_ = env.step(int(np.flatnonzero((discrete_actions() == [0.0, 0.4]).all(axis=1))[0]))
+    for _ in range(10):
+        obs, *_ = env.step(FORWARD)
+    assert env.route_distance(env.last.pose_map) < before - 0.3
+
+
+def test_static_obstacles_are_the_map_around_the_robot(robot):
+    env = make_env(robot)
+    wall = {"points": [[1.0, -1.0], [1.0, 1.0]]}  # 1 m ahead, across
+    obs, _ = env.reset(seed=0, options={"scenario": scenario((-3.0, 0.0, 0.0),
+                                                             walls=[wall])})
+    static = obs["grid"][0]
+    res, half = 0.1, 1.6
+    col = int((1.0 + half) // res)
+    assert static[int(half // res), col - 1: col + 1].max() == 1.0  # on the wall
+    assert static[:, : int(half // res)].sum() == 0  # nothing behind the robot
+    assert static[int(half // res), : col - 1].max() == 0.0  # free up to it
+    # turned by pi/2, the wall is on the robot's right (negative y: low rows)
+    obs, _ = env.reset(seed=0, options={"scenario": scenario(
+        (-3.0, 0.0, 0.0), robot_pose=(0.0, 0.0, math.pi / 2), walls=[wall])})
+    rows = np.nonzero(obs["grid"][0].max(axis=1))[0]
+    assert rows.max() < int(half // res)
+
+
+def test_person_in_front_appears_at_the_right_cell(robot):
+    env = make_env(robot, config=SENSED)
     yaw = 0.7
     bx, by = 1.2, 0.05  # in the robot frame: ahead, slightly left
     px, py = bx * math.cos(yaw) - by * math.sin(yaw), bx * math.sin(yaw) + by * math.cos(yaw)

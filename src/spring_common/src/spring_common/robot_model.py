@@ -13,6 +13,7 @@ Example::
 
 from __future__ import annotations
 
+import functools
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
@@ -52,7 +53,12 @@ class Joint:
         return self.lower - tolerance <= position <= self.upper + tolerance
 
     def origin(self) -> np.ndarray:
-        """4x4 transform from the parent link to the joint frame at zero position."""
+        """4x4 transform from the parent link to the joint frame at zero position (a copy of
+        the one computed once: chains are evaluated at every simulation step)."""
+        return self._origin.copy()
+
+    @functools.cached_property
+    def _origin(self) -> np.ndarray:
         return _transform(self.xyz, self.rpy)
 
     def motion(self, position: float) -> np.ndarray:

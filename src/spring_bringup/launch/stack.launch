@@ -1,5 +1,5 @@
 <!-- The full SPRING non-verbal behaviour stack on the fake ARI.
-     roslaunch spring_bringup stack.launch world:=waiting_room [autonomous:=false]
+     roslaunch spring_bringup stack.launch world:=waiting_room [autonomous:=false] [controller:=rl]
      Each behaviour package adds one include line below. -->
 <launch>
   <arg name="world" default="waiting_room" doc="world file name in spring_bringup/worlds (without .yaml)"/>
@@ -7,6 +7,13 @@
        doc="the manager starts its plans (warmup) itself; false: plans start from plans.py or the monitor"/>
   <arg name="hold_timeline" default="false"
        doc="the world's timeline starts on a message on /fake_ari/start_timeline (the demo's)"/>
+  <arg name="controller" default="mpc"
+       doc="navigation's local controller: mpc (social_mpc_nav) or rl (rl_nav's trained policy);
+            either node is named social_mpc and serves /behaviour/navigate"/>
+  <arg name="policy" default="" doc="controller:=rl: the policy checkpoint; empty: the shipped one"/>
+  <!-- an unknown controller stops roslaunch at once, naming what is allowed -->
+  <arg name="_controller_known"
+       value="$(eval arg('controller') in ('mpc', 'rl') or controller_must_be_mpc_or_rl)"/>
 
   <!-- the robot and its perception -->
   <include file="$(find spring_bringup)/launch/fake_ari.launch">
@@ -15,7 +22,11 @@
   </include>
 
   <!-- behaviour generation and management -->
-  <include file="$(find social_mpc_nav)/launch/social_mpc.launch"/>
+  <include if="$(eval arg('controller') == 'mpc')"
+           file="$(find social_mpc_nav)/launch/social_mpc.launch"/>
+  <include if="$(eval arg('controller') == 'rl')" file="$(find rl_nav)/launch/rl_navigate.launch">
+    <arg name="policy" value="$(arg policy)"/>
+  </include>
   <include file="$(find gaze_control)/launch/gaze.launch"/>
   <include file="$(find gesture_generation)/launch/gesture.launch"/>
   <include file="$(find interaction_manager)/launch/interaction_manager.launch">

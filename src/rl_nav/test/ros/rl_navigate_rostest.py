@@ -12,7 +12,14 @@ import unittest
 
 import rospy
 import rostest
-from social_mpc_nav.ros_testing import Nav, Trace, wait_tracked
+from social_mpc_nav.ros_testing import (
+    Nav,
+    Trace,
+    idle_commands,
+    outside_limits,
+    wait_tracked,
+    wrong_answers,
+)
 from spring_common.robot_model import BaseLimits, RobotModel
 from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
@@ -60,12 +67,7 @@ class RlNavigate(unittest.TestCase):
             (dict(pose=(1.0, 0.0, 0.0), frame="odomx"), NavigateResult.INVALID_GOAL,
              "unknown frame 'odomx'"),
         ]
-        failures = []
-        for goal, status, text in cases:
-            res, _ = self.nav.run(20.0, **goal)
-            if res.status != status or text not in res.message:
-                failures.append(f"{goal}: got {res.status} '{res.message}', want {status} '{text}'")
-        self.assertEqual(failures, [])
+        self.assertEqual(wrong_answers(self.nav, cases), [])
         self.assertTrue(all(v == 0.0 for _, v, _ in self.trace.cmds_since(0.0)),
                         "a rejected goal moved the robot")
         out = navigate("--person", "nobody", timeout_s=30.0)
@@ -105,16 +107,10 @@ class RlNavigate(unittest.TestCase):
         self.assert_clear_of_people(t0, t1)
 
     def test_04_nav_vel_within_the_base_limits_and_zero_when_idle(self):
-        eps, lim = 1e-6, self.limits
         cmds = self.trace.cmds_since(0.0)
         self.assertGreater(len(cmds), 50)
-        bad = [(v, w) for _, v, w in cmds
-               if not (lim.min_linear_mps - eps <= v <= lim.max_linear_mps + eps
-                       and abs(w) <= lim.max_angular_radps + eps)]
-        self.assertEqual(bad, [], "nav_vel outside the base limits")
-        t0 = rospy.get_time()
-        wait_for(lambda: rospy.get_time() > t0 + 2.0, 5.0, "2 s idle")
-        idle = self.trace.cmds_since(t0)
+        self.assertEqual(outside_limits(cmds, self.limits), [], "nav_vel outside the base limits")
+        idle = idle_commands(self.trace)
         self.assertGreater(len(idle), 5, "nav_vel not published while idle")
         self.assertTrue(all(v == 0.0 and w == 0.0 for _, v, w in idle), "non-zero while idle")
 

@@ -16,6 +16,7 @@ from rl_nav.observation import ObservationBuilder
 from social_mpc_nav.grid import Grid, obstacle_cost
 from social_mpc_nav.local_control import ControlInput
 from social_mpc_nav.navigator import Goal, Mode, Navigator, Observation, Status, Target
+from social_mpc_nav.sim_direct import run_navigator
 from social_mpc_nav.social import PersonState
 from spring_common.world import load_world
 
@@ -62,24 +63,13 @@ def room(bounds):
 
 
 def run(nav: Navigator, room, start, goal: Goal, people=(), steps=600):
-    """The Navigator in closed loop with a unicycle at 10 Hz; (outcome, poses)."""
-    x, t, poses = list(start), 0.0, []
+    """The Navigator in closed loop with the unicycle at 10 Hz; (outcome, poses)."""
 
-    def obs():
-        return Observation(t, tuple(x), {p.id: p for p in people}, {}, *room)
+    def observe(t, pose):
+        return Observation(t, pose, {p.id: p for p in people}, {}, *room)
 
-    rejected = nav.start(goal, obs())
-    if rejected is not None:
-        return rejected, poses
-    for _ in range(steps):
-        cmd = nav.step(obs())
-        poses.append(tuple(x))
-        if cmd.outcome is not None:
-            return cmd.outcome, poses
-        x = [x[0] + DT * cmd.v * math.cos(x[2]), x[1] + DT * cmd.v * math.sin(x[2]),
-             x[2] + DT * cmd.omega]
-        t += DT
-    return None, poses
+    outcome, trace = run_navigator(nav, start, goal, observe, steps, DT)
+    return outcome, [step[1:4] for step in trace]
 
 
 def test_the_policy_sees_what_training_shows_it(bounds, room):

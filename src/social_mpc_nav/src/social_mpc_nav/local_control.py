@@ -67,11 +67,6 @@ class LocalController(Protocol):
         then stops the robot and fails the goal)."""
 
 
-def nearest(items, pose, key, limit: int) -> list:
-    """The ``limit`` items nearest to ``pose`` (by ``key(item) -> (x, y)``), nearest first."""
-    return sorted(items, key=lambda it: math.dist(key(it), pose[:2]))[:limit]
-
-
 class MpcController:
     """The social MPC as the local controller: `mpc.Problem` in, the first control out.
 
@@ -112,18 +107,24 @@ class MpcController:
 
     def _people(self, inp: ControlInput) -> np.ndarray:
         c, m = self.cfg, self.cfg.mpc
-        people = nearest(inp.people, inp.pose, lambda p: (p.x, p.y), m.max_people)
-        packed = social.pack_people(people, m.max_people, c.social.sitting_scale)
-        for i, p in enumerate(people):
-            if p.id in inp.released_people:
-                packed[i, social.PMASK] = c.modes.join_target_weight
-        return packed
+        return self._packed(inp.people, inp.pose, lambda p: (p.x, p.y), m.max_people,
+                            lambda near: social.pack_people(near, m.max_people,
+                                                            c.social.sitting_scale),
+                            inp.released_people, social.PMASK)
 
     def _groups(self, inp: ControlInput) -> np.ndarray:
         c, m = self.cfg, self.cfg.mpc
-        groups = nearest(inp.groups, inp.pose, lambda g: (g.cx, g.cy), m.max_groups)
-        packed = social.pack_groups(groups, m.max_groups, c.social.group_sigma_scale)
-        for i, g in enumerate(groups):
-            if g.id in inp.released_groups:
-                packed[i, social.GMASK] = c.modes.join_target_weight
+        return self._packed(inp.groups, inp.pose, lambda g: (g.cx, g.cy), m.max_groups,
+                            lambda near: social.pack_groups(near, m.max_groups,
+                                                            c.social.group_sigma_scale),
+                            inp.released_groups, social.GMASK)
+
+    def _packed(self, items, pose, xy, limit: int, pack, released: frozenset[str],
+                mask_column: int) -> np.ndarray:
+        """The ``limit`` items nearest to ``pose`` packed, released ones weakened."""
+        near = sorted(items, key=lambda it: math.dist(xy(it), pose[:2]))[:limit]
+        packed = pack(near)
+        for i, it in enumerate(near):
+            if it.id in released:
+                packed[i, mask_column] = self.cfg.modes.join_target_weight
         return packed

@@ -3,7 +3,8 @@
 `Trace` samples TF at 20 Hz: the robot (``map -> base_footprint``) and every person the fake
 ARI publishes (``person_<id>`` of ``/humans/persons/tracked``), and keeps every ``nav_vel``
 command and every ``/fake_ari/collision`` report with its receive time. `Nav` wraps the
-``/behaviour/navigate`` client.
+``/behaviour/navigate`` client. `wrong_answers`, `outside_limits` and `idle_commands` are the
+checks that every Navigate server (the MPC's, rl_nav's) must pass alike.
 """
 
 from __future__ import annotations
@@ -152,3 +153,29 @@ def wait_tracked(trace: Trace, pid: str, timeout_s: float) -> tuple[float, float
     """Waits until the person's TF is fresh; their position."""
     return wait_for(lambda: trace.person_at(pid, rospy.get_time(), 0.3), timeout_s,
                     f"person {pid} tracked (TF person_{pid})")
+
+
+def wrong_answers(nav: Nav, cases, timeout_s: float = 20.0) -> list[str]:
+    """Sends each case ``(goal fields for Nav.send, status, text)`` in turn; the ones answered
+    with another status or a message without ``text``, described (empty: all as expected)."""
+    wrong = []
+    for goal, status, text in cases:
+        res, _ = nav.run(timeout_s, **goal)
+        if res.status != status or text not in res.message:
+            wrong.append(f"{goal}: got {res.status} '{res.message}', want {status} '{text}'")
+    return wrong
+
+
+def outside_limits(cmds, limits, eps: float = 1e-6) -> list[tuple[float, float]]:
+    """The (v, omega) of ``cmds`` ((t, v, omega) as `Trace` keeps them) outside the base's
+    limits (``spring_common.robot_model.BaseLimits``)."""
+    return [(v, w) for _, v, w in cmds
+            if not (limits.min_linear_mps - eps <= v <= limits.max_linear_mps + eps
+                    and abs(w) <= limits.max_angular_radps + eps)]
+
+
+def idle_commands(trace: Trace, for_s: float = 2.0) -> list[tuple[float, float, float]]:
+    """The nav_vel commands of the next ``for_s`` seconds (the caller has no goal running)."""
+    t0 = rospy.get_time()
+    wait_for(lambda: rospy.get_time() > t0 + for_s, for_s + 3.0, f"{for_s} s idle")
+    return trace.cmds_since(t0)

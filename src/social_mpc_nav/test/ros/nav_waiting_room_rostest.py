@@ -13,7 +13,14 @@ import rospy
 import rostest
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
-from social_mpc_nav.ros_testing import Nav, Trace, wait_tracked
+from social_mpc_nav.ros_testing import (
+    Nav,
+    Trace,
+    idle_commands,
+    outside_limits,
+    wait_tracked,
+    wrong_answers,
+)
 from spring_common.robot_model import BaseLimits, RobotModel
 from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
@@ -79,12 +86,7 @@ class NavWaitingRoom(unittest.TestCase):
             (dict(target_type=9), NavigateResult.INVALID_GOAL, "unknown target_type 9"),
             (dict(pose=(1.0, 0.0, 0.0), timeout=-1.0), NavigateResult.INVALID_GOAL, "negative"),
         ]
-        failures = []
-        for goal, status, text in cases:
-            res, _ = self.nav.run(20.0, **goal)
-            if res.status != status or text not in res.message:
-                failures.append(f"{goal}: got {res.status} '{res.message}', want {status} '{text}'")
-        self.assertEqual(failures, [])
+        self.assertEqual(wrong_answers(self.nav, cases), [])
         # no motion from rejected goals, and the server still takes a real one
         self.assertTrue(all(v == 0.0 for _, v, _ in self.trace.cmds_since(0.0)))
 
@@ -181,17 +183,10 @@ class NavWaitingRoom(unittest.TestCase):
     def test_05_nav_vel_within_limits_and_zero_when_idle(self):
         cmds = self.trace.cmds_since(0.0)
         self.assertGreater(len(cmds), 100)
-        eps = 1e-6
-        lim = self.limits
-        bad = [(v, w) for _, v, w in cmds
-               if not (lim.min_linear_mps - eps <= v <= lim.max_linear_mps + eps
-                       and abs(w) <= lim.max_angular_radps + eps)]
-        self.assertEqual(bad, [], "nav_vel outside the base limits")
+        self.assertEqual(outside_limits(cmds, self.limits), [], "nav_vel outside the base limits")
         self.assertTrue(any(abs(v) > 0.3 for _, v, _ in cmds), "the robot never drove")
         # idle: zeros, at about the control rate (generous bound for a loaded machine)
-        t0 = rospy.get_time()
-        wait_for(lambda: rospy.get_time() > t0 + 2.0, 5.0, "2 s idle")
-        idle = self.trace.cmds_since(t0)
+        idle = idle_commands(self.trace)
         self.assertGreater(len(idle), 5, "nav_vel not published while idle")
         self.assertTrue(all(v == 0.0 and w == 0.0 for _, v, w in idle), "non-zero while idle")
 

@@ -44,6 +44,14 @@ def room_maps(waiting_room, bounds, config):
 
 
 @pytest.fixture(scope="session")
+def hall(bounds, config):
+    """(mask, F_obs) of an empty 10 m x 8 m hall."""
+    mask = _box_world(10.0, 8.0)
+    cost = obstacle_cost(mask.data, mask.resolution_m, bounds.radius_m + config.mpc.inflation_m)
+    return mask, Grid(cost, mask.origin_x, mask.origin_y, mask.resolution_m)
+
+
+@pytest.fixture(scope="session")
 def box_world():
     """A factory of small test maps (see `_box_world`)."""
     return _box_world

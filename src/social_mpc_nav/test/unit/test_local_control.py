@@ -6,7 +6,6 @@ from __future__ import annotations
 import math
 
 import pytest
-from social_mpc_nav.grid import Grid, obstacle_cost
 from social_mpc_nav.local_control import ControlInput, MpcController
 from social_mpc_nav.navigator import Goal, Mode, Navigator, Observation, Status, Target
 from social_mpc_nav.social import PersonState
@@ -31,13 +30,6 @@ class Scripted:
     def control(self, inp: ControlInput) -> tuple[float, float]:
         self.inputs.append(inp)
         return self.command
-
-
-@pytest.fixture()
-def hall(box_world, bounds, config):
-    mask = box_world(10.0, 8.0)
-    cost = obstacle_cost(mask.data, mask.resolution_m, bounds.radius_m + config.mpc.inflation_m)
-    return mask, Grid(cost, mask.origin_x, mask.origin_y, mask.resolution_m)
 
 
 def test_the_controller_gets_the_waypoint_people_and_maps(config, bounds, hall):

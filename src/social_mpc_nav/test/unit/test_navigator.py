@@ -6,7 +6,6 @@ from __future__ import annotations
 import math
 
 import pytest
-from social_mpc_nav.grid import Grid, obstacle_cost
 from social_mpc_nav.navigator import (
     Goal,
     Mode,
@@ -16,42 +15,21 @@ from social_mpc_nav.navigator import (
     Status,
     Target,
 )
+from social_mpc_nav.sim_direct import run_navigator
 from social_mpc_nav.social import PersonState
 
 DT = 0.1
-
-
-@pytest.fixture()
-def hall(box_world, bounds, config):
-    """(mask, F_obs) of an empty 10 m x 8 m hall."""
-    mask = box_world(10.0, 8.0)
-    cost = obstacle_cost(mask.data, mask.resolution_m, bounds.radius_m + config.mpc.inflation_m)
-    return mask, Grid(cost, mask.origin_x, mask.origin_y, mask.resolution_m)
 
 
 def simulate(config, bounds, hall, robot, goal, people, seen=lambda t, pid: True,
              steps=400):
     """Closed loop at 10 Hz; ``seen(t, id)`` says whether a person is observed at time t.
     Returns (outcome, trace of (t, x, y, yaw, command))."""
-    nav = Navigator(config, bounds)
-    x, t, trace = list(robot), 0.0, []
 
-    def obs():
-        visible = {p.id: p for p in people if seen(t, p.id)}
-        return Observation(t, tuple(x), visible, {}, *hall)
+    def observe(t, pose):
+        return Observation(t, pose, {p.id: p for p in people if seen(t, p.id)}, {}, *hall)
 
-    rejected = nav.start(goal, obs())
-    if rejected is not None:
-        return rejected, trace
-    for _ in range(steps):
-        cmd = nav.step(obs())
-        trace.append((t, *x, cmd))
-        if cmd.outcome is not None:
-            return cmd.outcome, trace
-        x = [x[0] + DT * cmd.v * math.cos(x[2]), x[1] + DT * cmd.v * math.sin(x[2]),
-             x[2] + DT * cmd.omega]
-        t += DT
-    return None, trace
+    return run_navigator(Navigator(config, bounds), robot, goal, observe, steps, DT)
 
 
 def closest(trace, person) -> float:

@@ -5,8 +5,8 @@ control:
   substeps: 2              # Simulation.step calls per env step; period_s/substeps: whole 1/rate_hz ticks
   allow_reverse: false     # continuous actions: v from the base's min_linear_mps (< 0) if true, else 0
 observation:
-  size_m: 6.4              # robot-centric grid side (m); with resolution 0.1 -> 64 x 64
-  resolution_m: 0.1
+  size_m: 6.4              # robot-centric grid side (m); with resolution 0.2 -> 32 x 32
+  resolution_m: 0.2        # 0.1 (64 x 64) costs the CNN about 4x more per training step
   obstacles: static_map    # channel 0: a crop of the static map, or range_sensor (the simulated
                            # local grid, as /slam/grid_map; ray casting, about 5x slower)
   range_m: 3.2             # the range sensor's range (ray casting cost ~ range^2/res)

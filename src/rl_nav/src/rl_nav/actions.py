@@ -9,8 +9,10 @@ never from constants here.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
+from spring_common.robot_model import BaseLimits
 
 LINEAR_SPEEDS_MPS: tuple[float, ...] = (0.0, 0.1, 0.2, 0.4)
 ANGULAR_SPEEDS_RADPS: tuple[float, ...] = (-0.4, -0.2, -0.1, 0.0, 0.1, 0.2, 0.4)
@@ -56,3 +58,14 @@ def continuous_to_velocity(
     v = v_min + 0.5 * (a_v + 1.0) * (v_max - v_min)
     w = a_w * w_max
     return float(min(max(v, v_min), v_max)), float(min(max(w, -w_max), w_max))
+
+
+def to_velocity(action: Any, kind: str, limits: BaseLimits, allow_reverse: bool = False
+                ) -> tuple[float, float]:
+    """An agent's action as (v, w): ``kind`` "discrete" (an index of the 28 pairs) or
+    "continuous" ([-1, 1]^2 within ``limits``; v from ``min_linear_mps`` if ``allow_reverse``,
+    else from 0)."""
+    if kind == "discrete":
+        return discrete_to_velocity(int(np.asarray(action).reshape(-1)[0]))
+    v_min = limits.min_linear_mps if allow_reverse else 0.0
+    return continuous_to_velocity(action, v_min, limits.max_linear_mps, limits.max_angular_radps)

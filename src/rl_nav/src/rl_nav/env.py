@@ -55,7 +55,7 @@ from social_mpc_nav.config import PlannerParams
 from social_mpc_nav.global_path import GlobalPlanner, PlanningError
 from social_mpc_nav.grid import Grid
 
-from rl_nav.actions import N_DISCRETE_ACTIONS, continuous_to_velocity, discrete_to_velocity
+from rl_nav.actions import N_DISCRETE_ACTIONS, to_velocity
 from rl_nav.env_config import EnvConfig, load_env_config
 from rl_nav.observation import ObservationBuilder
 from rl_nav.scenarios import Scenario, ScenarioConfig, generate_scenario
@@ -180,10 +180,7 @@ class SocialNavEnv(gym.Env):
         return self.observation(obs), float(sum(terms.values())), terminated, truncated, info
 
     def to_velocity(self, action: Any) -> tuple[float, float]:
-        if self.action_kind == "discrete":
-            return discrete_to_velocity(int(action))
-        return continuous_to_velocity(action, self.v_min, self.limits.max_linear_mps,
-                                      self.limits.max_angular_radps)
+        return to_velocity(action, self.action_kind, self.limits, self.cfg.control.allow_reverse)
 
     # -- goal, reward ------------------------------------------------------------------------
     def distance_to_goal(self, pose: Sequence[float]) -> float:
@@ -263,7 +260,8 @@ class SocialNavEnv(gym.Env):
                 success: bool) -> dict[str, Any]:
         return {"reward_terms": terms, "distance_to_goal_m": self.goal_distance,
                 "min_person_distance_m": self.min_person_distance(obs), "collision": collided,
-                "collisions": self.collisions, "success": success, "steps": self.steps,
+                "collisions": self.collisions, "success": success, "is_success": success,
+                "steps": self.steps,
                 "command": self.command, "goal_kind": self.scenario.goal_kind}
 
     # -- observation -------------------------------------------------------------------------

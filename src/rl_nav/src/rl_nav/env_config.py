@@ -34,13 +34,13 @@ class ControlConfig:
 
 @dataclass(frozen=True)
 class ObservationConfig:
-    """The robot-centric grid: ``size_m`` square at ``resolution_m`` (64 x 64 by default);
+    """The robot-centric grid: ``size_m`` square at ``resolution_m`` (32 x 32 by default);
     channel 0 from the static map (what the robot's /map gives) or the simulated range sensor
     (``range_m``); people channels from ground truth or perception; the goal input is the global
     path's waypoint or the final goal (`rl_nav.observation`)."""
 
     size_m: float = 6.4
-    resolution_m: float = 0.1
+    resolution_m: float = 0.2
     obstacles: str = "static_map"     # or "range_sensor" (the local grid; about 5x slower)
     range_m: float = 3.2
     goal: str = "waypoint"            # or "final"

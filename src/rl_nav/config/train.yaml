@@ -14,7 +14,6 @@ algorithms:
     learning_starts: 5000
     batch_size: 32
     gamma: 0.98
-    n_steps: 3             # n-step returns: the progress reward reaches back faster
     train_freq: 4          # vectorised steps (x envs transitions) per gradient step
     gradient_steps: 1
     target_update_interval: 4000

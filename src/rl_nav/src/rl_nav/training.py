@@ -121,6 +121,8 @@ def train(algo: str, steps: int, seed: int, out: str | Path, n_envs: int = 1,
         model.learn(total_timesteps=steps, callback=checkpoints, progress_bar=progress_bar,
                     reset_num_timesteps=resume is None)
         wall_s = time.perf_counter() - t0
+        model.logger.record("time/total_timesteps", model.num_timesteps)
+        model.logger.dump(model.num_timesteps)  # a last row, however short the run
     finally:
         env.close()
     model.save(out / "policy.zip")

@@ -38,6 +38,7 @@ def main(argv=None):
     parser.add_argument("--scenario", action="append", metavar="KEY=VALUE",
                         help="override a scenario setting (repeatable)")
     parser.add_argument("--resume", default=None, help="a checkpoint .zip to continue from")
+    parser.add_argument("--threads", type=int, default=1, help="the learner's torch threads")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
     out = args.out or f"runs/{args.algo}_s{args.seed}"
@@ -47,7 +48,8 @@ def main(argv=None):
                        train_config=load_train_config(args.train_config),
                        overrides=key_values(args.set),
                        scenario_overrides=key_values(args.scenario),
-                       resume=args.resume, progress_bar=not args.no_progress)
+                       resume=args.resume, progress_bar=not args.no_progress,
+                       torch_threads=args.threads)
     except (ValueError, FileNotFoundError, argparse.ArgumentTypeError) as err:
         print(f"train.py: {err}", file=sys.stderr)
         return 2

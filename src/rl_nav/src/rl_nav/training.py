@@ -86,8 +86,15 @@ def train(algo: str, steps: int, seed: int, out: str | Path, n_envs: int = 1,
           train_config: Mapping[str, Any] | None = None,
           overrides: Mapping[str, Any] | None = None,
           scenario_overrides: Mapping[str, Any] | None = None,
-          resume: str | Path | None = None, progress_bar: bool = True) -> Path:
-    """Train ``algo`` for ``steps`` environment steps; returns the path of ``policy.zip``."""
+          resume: str | Path | None = None, progress_bar: bool = True,
+          torch_threads: int = 1) -> Path:
+    """Train ``algo`` for ``steps`` environment steps; returns the path of ``policy.zip``.
+
+    ``torch_threads``: the learner's; 1 by default, since the environments' processes share
+    the same few cores (torch's spinning worker threads would compete with them).
+    """
+    import torch
+    torch.set_num_threads(torch_threads)
     algo = algo.lower()
     if algo not in ALGORITHMS:
         raise ValueError(f"unknown algorithm {algo!r}; choose from {sorted(ALGORITHMS)}")

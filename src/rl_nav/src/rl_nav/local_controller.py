@@ -13,6 +13,13 @@ for a policy trained on ``goal: final``); then ``policy.act`` and a clip to the 
 A decision holds for the policy's ``control.period_s`` (0.2 s in training) although the
 Navigator steps at its own rate (10 Hz): the policy sees the timing it was trained with.
 
+The last few centimetres: a training episode ends once the robot is within the policy's
+``termination.goal_tolerance_m`` (0.3 m) of the goal, so the policy never acted inside that
+circle, while a pose goal asks for ``modes.goal_tolerance_m`` (0.15 m). Inside it (the waypoint
+being the final pose) the controller steers straight onto the point instead, turning toward it
+and driving at ``final_gain_per_s`` times the distance when facing it; then the Navigator turns
+in place to the goal's yaw as with the MPC.
+
 Example::
 
     nav = Navigator(config, bounds, RLController(Policy.load(DEFAULT_POLICY), bounds))
@@ -20,6 +27,7 @@ Example::
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Protocol
@@ -28,6 +36,7 @@ import numpy as np
 from ari_fake_robot.people_params import PeopleSimParams
 from social_mpc_nav.grid import Grid
 from social_mpc_nav.local_control import ControlInput
+from spring_common.people import wrap_angle
 
 from rl_nav.env_config import EnvConfig
 from rl_nav.observation import ObservationBuilder
@@ -52,7 +61,8 @@ class RLController:
     cannot give (channel 0 from a simulated range sensor)."""
 
     def __init__(self, policy: PolicyLike, bounds: RobotBounds,
-                 person_radius_m: float = TRAINED_PERSON_RADIUS_M) -> None:
+                 person_radius_m: float = TRAINED_PERSON_RADIUS_M,
+                 final_gain_per_s: float = 1.5) -> None:
         o = policy.env_config.observation
         if o.obstacles != "static_map":
             raise ValueError(f"policy {self._label(policy)}: trained with observation.obstacles "
@@ -61,6 +71,8 @@ class RLController:
         self.policy, self.bounds, self.obs_cfg = policy, bounds, o
         self.builder = ObservationBuilder(o, person_radius_m)
         self.period_s = policy.env_config.control.period_s
+        self.trained_radius_m = policy.env_config.termination.goal_tolerance_m
+        self.final_gain_per_s = final_gain_per_s
         self.name = f"RL policy {self._label(policy)}"
         self.last_observation: dict[str, np.ndarray] | None = None
         self._held: tuple[float, tuple[float, float]] | None = None  # (t_s, command)
@@ -88,6 +100,11 @@ class RLController:
         return self.builder.build(inp.pose, inp.static_mask, people, target)
 
     def control(self, inp: ControlInput) -> tuple[float, float]:
+        final_xy = inp.final[:2]
+        if (math.dist(inp.waypoint, final_xy) < 1e-6
+                and math.dist(inp.pose[:2], final_xy) < self.trained_radius_m):
+            self._held = None
+            return self.final_approach(inp.pose, final_xy)
         if self._held is not None and inp.t_s - self._held[0] < self.period_s - 1e-6:
             return self._held[1]
         self.last_observation = self.observation(inp)
@@ -97,10 +114,20 @@ class RLController:
         return command
 
 
-def rl_controller(_config: NavConfig, bounds: RobotBounds, params: Mapping[str, Any]
+    def final_approach(self, pose, goal_xy) -> tuple[float, float]:
+        """Onto ``goal_xy`` inside the trained success radius (see the module docstring)."""
+        x, y, yaw = pose
+        distance = math.hypot(goal_xy[0] - x, goal_xy[1] - y)
+        err = wrap_angle(math.atan2(goal_xy[1] - y, goal_xy[0] - x) - yaw)
+        v = self.final_gain_per_s * distance * math.cos(err) if abs(err) < math.pi / 4 else 0.0
+        return self.bounds.clamp(v, self.final_gain_per_s * err)
+
+
+def rl_controller(config: NavConfig, bounds: RobotBounds, params: Mapping[str, Any]
                   ) -> RLController:
     """The node's controller factory (``social_mpc_nav.ros_node.SocialMpcNode``): the policy of
-    the private parameter ``policy`` (a checkpoint path; empty or unset: `DEFAULT_POLICY`)."""
+    the private parameter ``policy`` (a checkpoint path; empty or unset: `DEFAULT_POLICY`); the
+    final approach's gain is the final turn's, ``modes.rotate_gain``."""
     from rl_nav.policy import DEFAULT_POLICY, Policy  # noqa: PLC0415 - torch and SB3: heavy
 
     path = params.get("policy") or DEFAULT_POLICY
@@ -110,4 +137,4 @@ def rl_controller(_config: NavConfig, bounds: RobotBounds, params: Mapping[str, 
         policy = Policy.load(Path(path).expanduser())
     except (FileNotFoundError, KeyError) as err:
         raise ValueError(f"~policy: cannot load {path}: {err}") from err
-    return RLController(policy, bounds)
+    return RLController(policy, bounds, final_gain_per_s=config.modes.rotate_gain)

@@ -166,6 +166,22 @@ def test_the_navigator_with_it_joins_a_person(bounds, room):
     assert abs(math.remainder(facing - yaw, 2 * math.pi)) < 0.2
 
 
+def test_inside_the_trained_success_radius_it_drives_onto_the_goal_itself(bounds, room):
+    """Training episodes end 0.3 m from the goal: a policy that only spins there is not asked."""
+    cfg = NavConfig()
+    policy = ScriptedPolicy(lambda obs: (0.0, 0.4))
+    nav = Navigator(cfg, bounds, RLController(policy, bounds, final_gain_per_s=1.5))
+    goal = Goal(Target.POSE, Mode.GO_TO, pose=(1.0, 0.0, math.pi))
+    radius = policy.env_config.termination.goal_tolerance_m
+    out, poses = run(nav, room, (1.0 - 0.9 * radius, 0.1, -math.pi / 2), goal, steps=100)
+    assert out is not None and out.status == Status.SUCCEEDED, out
+    assert policy.observations == []
+    x, y, yaw = poses[-1]
+    assert math.hypot(x - 1.0, y) < cfg.modes.goal_tolerance_m + 0.02
+    out, _ = run(nav, room, (1.0 - 3 * radius, 0.0, 0.0), goal, steps=30)
+    assert out is None and policy.observations, "outside it, the policy decides"
+
+
 def test_bad_goals_are_answered_before_the_policy_is_asked(bounds, room):
     policy = ScriptedPolicy(pursuit)
     nav = Navigator(NavConfig(), bounds, RLController(policy, bounds))

@@ -1,0 +1,312 @@
+"""Social-navigation metrics of recorded episodes, and their summary table (ROS-free, numpy).
+
+`episode_metrics(record)` computes, from an `rl_nav.episodes.EpisodeRecord` (or anything with
+its fields: times ``t_s``, base ``poses`` and executed ``velocities`` at the same N + 1 samples,
+``commands``, the people's true positions ``people_xy`` at those samples, the goal, the outcome),
+one flat ``dict`` of floats. Notation: samples i = 0..N at times t_i, robot position p_i and
+heading th_i, executed velocities (v_i, w_i); dt_i = t_i - t_(i-1); a per-step quantity is taken
+at the step's end (i = 1..N) and weighted by dt_i. "Edge" distances are between the robot's disc
+and a person's disc (centre distance - robot radius - that person's radius); "centre" distances
+between their centres.
+
+Keys and definitions:
+
+- ``success``, ``collision``, ``timeout``: 1 if the outcome is that, else 0 (any other outcome,
+  e.g. the MPC's own ``unreachable``, is none of them);
+- ``person_collision``: 1 if the collision was with a person (the base refused a step into
+  their disc);
+- ``steps``, ``duration_s``: the episode's control steps N, and t_N - t_0;
+- ``steps_to_goal``, ``time_to_goal_s``: N and t_N - t_0 of a successful episode, else NaN
+  (steps count the controller's own steps: 0.2 s for the env's policy, 0.1 s for the MPC);
+- ``path_length_m``: L = sum over i of |p_i - p_(i-1)|;
+- ``straight_line_m``: |goal - p_0|;
+- ``path_ratio_straight``: (L + |goal - p_N|) / straight_line_m, the path completed to the goal
+  by a straight bit (a success ends within the goal tolerance, 0.3 m, short of the goal), so
+  >= 1; successful episodes only (NaN otherwise);
+- ``global_path_m``, ``path_ratio_global``: the length of the MPC's fast-marching global path
+  start -> goal on the static map, and the completed path (as above) over it (successes only);
+- ``path_irregularity_rad_per_m``: the unnecessary turning per metre of path, as SocNavBench
+  and Guzzi et al. (2013) define it: the total rotation of the robot minus the least rotation
+  needed to reach the goal by the direct path (the initial turn to face it; the goal's own
+  heading is not asked for), over L:
+  max(sum_i |wrap(th_i - th_(i-1))| - |wrap(bearing(p_0 -> goal) - th_0)|, 0) / L;
+  NaN when L < 0.05 m;
+- ``total_rotation_rad``: sum_i |wrap(th_i - th_(i-1))|;
+- ``min_distance_people_m``, ``mean_distance_people_m``: the edge distance to the nearest
+  person, its minimum over the samples 0..N and its mean over them; NaN with nobody;
+- ``min_centre_distance_people_m``, ``mean_centre_distance_people_m``: the same, centre to
+  centre;
+- ``intimate_time_s``: sum of dt_i over the steps whose end has the nearest person's edge
+  distance < 0.45 m (``intimate_m``); ``personal_time_s``: the same for < 1.2 m
+  (``personal_m``; it includes the intimate time);
+- ``jerk_linear_mps3``, ``jerk_angular_radps3``: the mean magnitude of the jerk d2v/dt2 (and
+  d2w/dt2) of the executed velocities, resampled (linear interpolation) every
+  ``jerk_dt_s`` = 0.2 s from t_0 to t_N: mean |v_(k+1) - 2 v_k + v_(k-1)| / jerk_dt_s^2 (m/s^3,
+  rad/s^3); one period for every controller, as a finite difference grows with 1 / dt^2; NaN
+  under 3 resampled points;
+- ``time_not_moving_s``: sum of dt_i over the steps ending with |v_i| < 0.01 m/s and
+  |w_i| < 0.02 rad/s (HuNavSim's thresholds).
+
+`summarise(rows)` gives per key the mean and its 95 % confidence interval over the episodes where
+the value is finite (Student's t, mean +- t_(0.975, n-1) s / sqrt(n); none for n < 2); rates
+(``success``, ...) get Wilson's 95 % score interval. `markdown_table(rows)` prints it.
+
+Example::
+
+    rows = [episode_metrics(r) for r in records]
+    print(markdown_table(rows, "policy"))
+    write_csv("metrics.csv", rows)
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy import stats
+from spring_common.people import wrap_angle
+
+Z95 = 1.959963984540054  # the standard normal's 0.975 quantile
+
+
+@dataclass(frozen=True)
+class MetricParams:
+    """Thresholds of the metrics (m, s, m/s, rad/s); defaults as in the module's table."""
+
+    intimate_m: float = 0.45
+    personal_m: float = 1.2
+    jerk_dt_s: float = 0.2
+    still_linear_mps: float = 0.01
+    still_angular_radps: float = 0.02
+    min_irregularity_path_m: float = 0.05
+
+    def __post_init__(self) -> None:
+        for name in ("intimate_m", "personal_m", "jerk_dt_s", "still_linear_mps",
+                     "still_angular_radps", "min_irregularity_path_m"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"MetricParams.{name}={value!r} must be a finite number > 0")
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One row of the summary table: ``key`` of `episode_metrics`, its label and unit, whether
+    it is a rate (0/1 per episode), and over which episodes it is defined (for the reader)."""
+
+    key: str
+    label: str
+    rate: bool = False
+
+
+TABLE = (
+    Metric("success", "success rate", rate=True),
+    Metric("collision", "collision rate", rate=True),
+    Metric("person_collision", "collision with a person, rate", rate=True),
+    Metric("timeout", "timeout rate", rate=True),
+    Metric("steps_to_goal", "steps to goal (successes)"),
+    Metric("time_to_goal_s", "time to goal (s, successes)"),
+    Metric("path_length_m", "path length (m)"),
+    Metric("path_ratio_straight", "path length / straight line (successes)"),
+    Metric("path_ratio_global", "path length / global path (successes)"),
+    Metric("path_irregularity_rad_per_m", "path irregularity (rad/m)"),
+    Metric("min_distance_people_m", "min distance to people, edge to edge (m)"),
+    Metric("mean_distance_people_m", "mean distance to the nearest person, edge (m)"),
+    Metric("min_centre_distance_people_m", "min distance to people, centre to centre (m)"),
+    Metric("intimate_time_s", "time in intimate space, < 0.45 m edge (s)"),
+    Metric("personal_time_s", "time in personal space, < 1.2 m edge (s)"),
+    Metric("jerk_linear_mps3", "mean linear jerk (m/s^3)"),
+    Metric("jerk_angular_radps3", "mean angular jerk (rad/s^3)"),
+    Metric("time_not_moving_s", "time not moving (s)"),
+)
+
+
+def path_length(xy: np.ndarray) -> float:
+    """Sum of the segment lengths of an (N, 2) polyline (m)."""
+    xy = np.asarray(xy, float).reshape(-1, 2)
+    return float(np.linalg.norm(np.diff(xy, axis=0), axis=1).sum()) if len(xy) > 1 else 0.0
+
+
+def total_rotation(yaw: np.ndarray) -> float:
+    """Sum of abs(wrap(th_i - th_(i-1))) (rad)."""
+    yaw = np.asarray(yaw, float)
+    return float(sum(abs(wrap_angle(float(d))) for d in np.diff(yaw)))
+
+
+def path_irregularity(poses: np.ndarray, goal_xy: Sequence[float],
+                      min_path_m: float = 0.05) -> float:
+    """Unnecessary turning per metre (rad/m): see the module's table; NaN on a path < min_path_m.
+
+    Example: a straight line towards the goal, 0; a path that turns left by 1 rad and back
+    along 2 m, (2 - 0) / 2 = 1 rad/m.
+    """
+    poses = np.asarray(poses, float).reshape(-1, 3)
+    length = path_length(poses[:, :2])
+    if length < min_path_m:
+        return math.nan
+    x0, y0, th0 = poses[0]
+    needed = abs(wrap_angle(math.atan2(goal_xy[1] - y0, goal_xy[0] - x0) - th0))
+    return max(total_rotation(poses[:, 2]) - needed, 0.0) / length
+
+
+def nearest_distances(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radius_m: float,
+                      people_radius_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per sample, the centre and the edge distance (m) to the nearest present person ((N+1,)
+    each; inf where nobody is present). The nearest by edge distance, the nearest by centre
+    distance (they differ only with unequal radii)."""
+    robot_xy = np.asarray(robot_xy, float).reshape(-1, 2)
+    n = len(robot_xy)
+    people_xy = np.asarray(people_xy, float).reshape(n, -1, 2)
+    if people_xy.shape[1] == 0:
+        return np.full(n, math.inf), np.full(n, math.inf)
+    centre = np.linalg.norm(people_xy - robot_xy[:, None, :], axis=2)  # NaN: absent
+    edge = centre - robot_radius_m - np.asarray(people_radius_m, float)[None, :]
+    centre = np.where(np.isnan(centre), math.inf, centre)
+    edge = np.where(np.isnan(edge), math.inf, edge)
+    return centre.min(axis=1), edge.min(axis=1)
+
+
+def mean_jerk(t_s: np.ndarray, values: np.ndarray, dt_s: float) -> float:
+    """Mean abs of the second difference / dt^2 of ``values`` resampled every ``dt_s``."""
+    t_s = np.asarray(t_s, float)
+    if len(t_s) < 2 or t_s[-1] - t_s[0] < 2 * dt_s - 1e-9:
+        return math.nan
+    grid = t_s[0] + dt_s * np.arange(int(math.floor((t_s[-1] - t_s[0]) / dt_s + 1e-9)) + 1)
+    resampled = np.interp(grid, t_s, np.asarray(values, float))
+    return float(np.mean(np.abs(np.diff(resampled, 2)))) / dt_s**2
+
+
+def episode_metrics(record: Any, params: MetricParams | None = None) -> dict[str, float]:
+    """The metrics of one episode (see the module's table); every value a float (NaN: not
+    defined for this episode)."""
+    p = params or MetricParams()
+    t = np.asarray(record.t_s, float)
+    poses = np.asarray(record.poses, float).reshape(-1, 3)
+    vel = np.asarray(record.velocities, float).reshape(-1, 2)
+    xy = poses[:, :2]
+    success = record.outcome == "success"
+    collision = record.outcome == "collision"
+    steps = len(t) - 1
+    duration = float(t[-1] - t[0]) if len(t) else 0.0
+    length = path_length(xy)
+    goal_xy = np.asarray(record.goal[:2], float)
+    straight = float(np.linalg.norm(goal_xy - xy[0]))
+    completed = length + float(np.linalg.norm(goal_xy - xy[-1]))
+    global_m = path_length(record.global_path) if len(record.global_path) > 1 else math.nan
+    centre, edge = nearest_distances(xy, record.people_xy, record.robot_radius_m,
+                                     record.people_radius_m)
+    dt = np.diff(t)
+    end_edge = edge[1:]
+    still = (np.abs(vel[1:, 0]) < p.still_linear_mps) & (np.abs(vel[1:, 1]) < p.still_angular_radps)
+
+    def finite_or_nan(a: np.ndarray, f) -> float:
+        a = a[np.isfinite(a)]
+        return float(f(a)) if len(a) else math.nan
+
+    return {
+        "success": float(success),
+        "collision": float(collision),
+        "person_collision": float(collision and record.collided_with not in (None, "static")),
+        "timeout": float(record.outcome == "timeout"),
+        "steps": float(steps),
+        "duration_s": duration,
+        "steps_to_goal": float(steps) if success else math.nan,
+        "time_to_goal_s": duration if success else math.nan,
+        "path_length_m": length,
+        "straight_line_m": straight,
+        "path_ratio_straight": completed / straight if success and straight > 0 else math.nan,
+        "global_path_m": global_m,
+        "path_ratio_global": completed / global_m if success and global_m > 0 else math.nan,
+        "path_irregularity_rad_per_m": path_irregularity(poses, goal_xy,
+                                                         p.min_irregularity_path_m),
+        "total_rotation_rad": total_rotation(poses[:, 2]),
+        "min_distance_people_m": finite_or_nan(edge, np.min),
+        "mean_distance_people_m": finite_or_nan(edge, np.mean),
+        "min_centre_distance_people_m": finite_or_nan(centre, np.min),
+        "mean_centre_distance_people_m": finite_or_nan(centre, np.mean),
+        "intimate_time_s": float(dt[end_edge < p.intimate_m].sum()),
+        "personal_time_s": float(dt[end_edge < p.personal_m].sum()),
+        "jerk_linear_mps3": mean_jerk(t, vel[:, 0], p.jerk_dt_s),
+        "jerk_angular_radps3": mean_jerk(t, vel[:, 1], p.jerk_dt_s),
+        "time_not_moving_s": float(dt[still].sum()),
+    }
+
+
+@dataclass(frozen=True)
+class Summary:
+    """Mean (a rate for 0/1 values), its 95 % interval [low, high], over n finite values."""
+
+    mean: float
+    low: float
+    high: float
+    n: int
+
+
+def wilson_interval(successes: float, n: int) -> tuple[float, float]:
+    """Wilson's 95 % score interval of a proportion (0, 1 at the ends; NaN for n = 0)."""
+    if n == 0:
+        return math.nan, math.nan
+    phat, z2 = successes / n, Z95**2
+    centre = (phat + z2 / (2 * n)) / (1 + z2 / n)
+    half = Z95 * math.sqrt(phat * (1 - phat) / n + z2 / (4 * n * n)) / (1 + z2 / n)
+    return max(centre - half, 0.0), min(centre + half, 1.0)
+
+
+def summarise_values(values: Sequence[float], rate: bool = False) -> Summary:
+    """`Summary` of the finite ``values`` (Wilson interval if ``rate``, else Student's t)."""
+    a = np.asarray([v for v in values if math.isfinite(v)], float)
+    n = len(a)
+    if n == 0:
+        return Summary(math.nan, math.nan, math.nan, 0)
+    mean = float(a.mean())
+    if rate:
+        return Summary(mean, *wilson_interval(float(a.sum()), n), n)
+    if n < 2:
+        return Summary(mean, math.nan, math.nan, n)
+    half = float(stats.t.ppf(0.975, n - 1)) * float(a.std(ddof=1)) / math.sqrt(n)
+    return Summary(mean, mean - half, mean + half, n)
+
+
+def summarise(rows: Sequence[Mapping[str, float]],
+              table: Sequence[Metric] = TABLE) -> dict[str, Summary]:
+    """Per metric of ``table``, the `Summary` over the episodes ``rows``."""
+    return {m.key: summarise_values([r[m.key] for r in rows], m.rate) for m in table}
+
+
+def _fmt(x: float) -> str:
+    if not math.isfinite(x):
+        return "-"
+    return f"{x:.3f}" if abs(x) < 100 else f"{x:.1f}"
+
+
+def markdown_table(rows: Sequence[Mapping[str, float]], title: str | None = None,
+                   table: Sequence[Metric] = TABLE) -> str:
+    """The summary of ``rows`` as a markdown table: metric, mean (or rate), 95 % CI, n."""
+    out = [f"### {title} ({len(rows)} episodes)", ""] if title else []
+    out += ["| metric | mean | 95% CI | n |", "|---|---|---|---|"]
+    for m, s in zip(table, summarise(rows, table).values(), strict=True):
+        ci = f"[{_fmt(s.low)}, {_fmt(s.high)}]" if math.isfinite(s.low) else "-"
+        out.append(f"| {m.label} | {_fmt(s.mean)} | {ci} | {s.n} |")
+    return "\n".join(out) + "\n"
+
+
+def write_csv(path: str | Path, rows: Sequence[Mapping[str, Any]]) -> Path:
+    """Rows (dicts with the same keys) as CSV with a header; returns the path."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else [])
+        writer.writeheader()
+        writer.writerows(rows)
+    return path
+
+
+def episode_row(record: Any, params: MetricParams | None = None) -> dict[str, Any]:
+    """One CSV row: the controller, the scenario's seed, how it ended, then `episode_metrics`."""
+    return {"controller": record.controller, "scenario_seed": record.scenario_seed,
+            "outcome": record.outcome, "collided_with": record.collided_with or "",
+            "period_s": record.period_s, **episode_metrics(record, params)}

@@ -1,0 +1,162 @@
+"""Metrics on hand-made trajectories with known answers: a straight line, a zig-zag, a stop, a
+pass near a person; the summary's intervals; the table and the CSV."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import numpy as np
+import pytest
+from rl_nav.episodes import EpisodeRecord
+from rl_nav.metrics import (
+    MetricParams,
+    episode_metrics,
+    episode_row,
+    markdown_table,
+    mean_jerk,
+    summarise_values,
+    wilson_interval,
+    write_csv,
+)
+
+ROBOT_R = 0.3
+
+
+def record(poses, t=None, velocities=None, people_xy=None, radii=(), goal=None,
+           outcome="success", collided_with=None, path=None) -> EpisodeRecord:
+    poses = np.asarray(poses, float)
+    n = len(poses)
+    t = np.arange(n) * 0.1 if t is None else np.asarray(t, float)
+    vel = np.zeros((n, 2)) if velocities is None else np.asarray(velocities, float)
+    people = np.zeros((n, 0, 2)) if people_xy is None else np.asarray(people_xy, float)
+    goal = tuple(poses[-1]) if goal is None else goal
+    return EpisodeRecord(
+        controller="test", scenario_seed=1, goal=goal, outcome=outcome, message="",
+        collided_with=collided_with, period_s=float(t[1] - t[0]), t_s=t, poses=poses,
+        velocities=vel, commands=vel[1:], people_ids=tuple(f"p{k}" for k in range(len(radii))),
+        people_xy=people, people_radius_m=np.asarray(radii, float), robot_radius_m=ROBOT_R,
+        goal_tolerance_m=0.3, global_path=np.zeros((0, 2)) if path is None else np.asarray(path))
+
+
+def test_a_straight_line_to_the_goal():
+    xs = np.linspace(0.0, 2.0, 21)
+    poses = np.column_stack([xs, np.zeros(21), np.zeros(21)])
+    vel = np.tile([1.0, 0.0], (21, 1))
+    m = episode_metrics(record(poses, velocities=vel, goal=(2.2, 0.0, 0.0),
+                               path=[[0.0, 0.0], [1.1, 0.0], [2.2, 0.0]]))
+    assert m["success"] == 1.0 and m["collision"] == m["timeout"] == 0.0
+    assert m["steps"] == m["steps_to_goal"] == 20
+    assert m["time_to_goal_s"] == pytest.approx(2.0)
+    assert m["path_length_m"] == pytest.approx(2.0)
+    assert m["straight_line_m"] == pytest.approx(2.2)
+    assert m["path_ratio_straight"] == pytest.approx(1.0)  # 2.0 driven + 0.2 left, over 2.2
+    assert m["global_path_m"] == pytest.approx(2.2)
+    assert m["path_ratio_global"] == pytest.approx(1.0)
+    assert m["path_irregularity_rad_per_m"] == 0.0
+    assert m["jerk_linear_mps3"] == m["jerk_angular_radps3"] == 0.0
+    assert m["time_not_moving_s"] == 0.0
+    assert math.isnan(m["min_distance_people_m"]) and m["intimate_time_s"] == 0.0
+
+
+def test_a_zig_zag_turns_more_than_needed():
+    # (0,0) -> (1,1) -> (2,0) -> (3,1) -> (4,0), heading along each next segment
+    xy = np.array([[0, 0], [1, 1], [2, 0], [3, 1], [4, 0]], float)
+    yaw = [math.pi / 4, -math.pi / 4, math.pi / 4, -math.pi / 4, -math.pi / 4]
+    m = episode_metrics(record(np.column_stack([xy, yaw]), goal=(4.0, 0.0, 0.0)))
+    length = 4 * math.sqrt(2)
+    assert m["path_length_m"] == pytest.approx(length)
+    assert m["total_rotation_rad"] == pytest.approx(3 * math.pi / 2)
+    # the initial turn of pi/4 to face the goal is needed; the rest is not
+    assert m["path_irregularity_rad_per_m"] == pytest.approx((3 * math.pi / 2 - math.pi / 4)
+                                                             / length)
+    assert m["path_ratio_straight"] == pytest.approx(length / 4.0)
+
+
+def test_a_turn_towards_the_goal_is_not_irregular():
+    # starting sideways, turning once by pi/2 to face the goal, then straight: nothing extra
+    poses = [[0, 0, math.pi / 2], [0, 0, 0.0], [1, 0, 0.0], [2, 0, 0.0]]
+    assert episode_metrics(record(poses))["path_irregularity_rad_per_m"] == 0.0
+    assert math.isnan(episode_metrics(record([[0, 0, 0], [0, 0, 1.0]]))[
+        "path_irregularity_rad_per_m"])  # turning on the spot: no path to divide by
+
+
+def test_a_stop_counts_as_time_not_moving_and_gives_jerk():
+    t = np.arange(6) * 0.2
+    v = np.array([0.5, 0.5, 0.5, 0.0, 0.0, 0.0])
+    poses = np.column_stack([np.cumsum(np.r_[0, v[:-1]]) * 0.2, np.zeros(6), np.zeros(6)])
+    m = episode_metrics(record(poses, t=t, velocities=np.column_stack([v, np.zeros(6)]),
+                               outcome="timeout", goal=(5.0, 0.0, 0.0)))
+    assert m["timeout"] == 1.0 and m["success"] == 0.0
+    assert math.isnan(m["steps_to_goal"]) and math.isnan(m["path_ratio_straight"])
+    assert m["time_not_moving_s"] == pytest.approx(0.6)  # the last three steps
+    # second differences of v at 0.2 s: 0, -0.5, 0.5, 0 -> mean |.| / 0.04 = 6.25 m/s^3
+    assert m["jerk_linear_mps3"] == pytest.approx(6.25)
+    assert m["jerk_angular_radps3"] == 0.0
+
+
+def test_jerk_is_resampled_at_one_period_whatever_the_control_rate():
+    fast = np.arange(11) * 0.1  # 0.1 s samples of the same velocity ramp-and-stop
+    slow = np.arange(6) * 0.2
+    profile = lambda t: np.where(t < 0.5, 0.5, 0.0)  # noqa: E731
+    assert mean_jerk(fast, profile(fast), 0.2) == pytest.approx(mean_jerk(slow, profile(slow),
+                                                                           0.2))
+    assert math.isnan(mean_jerk(np.array([0.0, 0.2]), np.array([0.0, 1.0]), 0.2))
+
+
+def test_a_pass_near_a_person():
+    # along y = 0 at 1 m/s past a person at (0, 0.8): centre distance 0.8 at best, edge
+    # 0.8 - 0.3 - 0.25 = 0.25; intimate (edge < 0.45, centre < 1.0) while |x| < 0.6, personal
+    # (centre < 1.75) while |x| < sqrt(1.75^2 - 0.8^2) = 1.556
+    xs = -2.05 + 0.1 * np.arange(42)
+    poses = np.column_stack([xs, np.zeros(42), np.zeros(42)])
+    people = np.tile([[0.0, 0.8]], (42, 1, 1))
+    m = episode_metrics(record(poses, people_xy=people, radii=[0.25]))
+    assert m["min_centre_distance_people_m"] == pytest.approx(math.hypot(0.05, 0.8))
+    assert m["min_distance_people_m"] == pytest.approx(math.hypot(0.05, 0.8) - 0.55)
+    centre = np.hypot(xs, 0.8)
+    assert m["mean_centre_distance_people_m"] == pytest.approx(centre.mean())
+    assert m["mean_distance_people_m"] == pytest.approx(centre.mean() - 0.55)
+    assert m["intimate_time_s"] == pytest.approx(1.2)  # x = -0.55 .. 0.55: 12 step ends
+    assert m["personal_time_s"] == pytest.approx(3.2)  # x = -1.55 .. 1.55: 32 step ends
+    other = episode_metrics(record(poses, people_xy=people, radii=[0.25]),
+                            MetricParams(intimate_m=0.3))
+    assert other["intimate_time_s"] == pytest.approx(0.6)  # centre < 0.85: |x| < 0.287
+
+
+def test_absent_people_are_skipped_and_collisions_say_with_what():
+    poses = [[0, 0, 0], [0.1, 0, 0], [0.2, 0, 0]]
+    people = np.array([[[1.0, 0.0], [np.nan, np.nan]], [[1.0, 0.0], [0.1, 0.5]],
+                       [[1.0, 0.0], [np.nan, np.nan]]])
+    m = episode_metrics(record(poses, people_xy=people, radii=[0.25, 0.25],
+                               outcome="collision", collided_with="p1"))
+    assert m["min_centre_distance_people_m"] == pytest.approx(0.5)  # p1, present once
+    assert m["collision"] == m["person_collision"] == 1.0 and m["success"] == 0.0
+    wall = episode_metrics(record(poses, outcome="collision", collided_with="static"))
+    assert wall["collision"] == 1.0 and wall["person_collision"] == 0.0
+
+
+def test_summaries_have_95_percent_intervals():
+    s = summarise_values([1.0, 2.0, 3.0, math.nan])
+    assert (s.mean, s.n) == (2.0, 3)
+    assert s.high - s.mean == pytest.approx(4.302653 / math.sqrt(3), rel=1e-5)  # t(0.975, 2)
+    assert math.isnan(summarise_values([5.0]).low)
+    low, high = wilson_interval(0, 10)
+    assert low == 0.0 and high == pytest.approx(0.2775, abs=1e-4)
+    rate = summarise_values([1.0] * 9 + [0.0], rate=True)
+    assert rate.mean == 0.9 and rate.low == pytest.approx(0.5958, abs=1e-4)
+    assert summarise_values([]).n == 0
+
+
+def test_the_table_and_the_csv(tmp_path):
+    recs = [record([[0, 0, 0], [1, 0, 0]]), record([[0, 0, 0], [0.5, 0, 0]], outcome="timeout",
+                                                    goal=(2.0, 0.0, 0.0))]
+    rows = [episode_row(r) for r in recs]
+    table = markdown_table(rows, "test")
+    assert table.startswith("### test (2 episodes)")
+    assert "| success rate | 0.500 | [0.095, 0.905] | 2 |" in table
+    assert "| steps to goal (successes) | 1.000 | - | 1 |" in table
+    path = write_csv(tmp_path / "out" / "m.csv", rows)
+    read = list(csv.DictReader(path.open()))
+    assert [r["outcome"] for r in read] == ["success", "timeout"]
+    assert float(read[0]["path_length_m"]) == 1.0 and read[1]["steps_to_goal"] == "nan"

@@ -244,14 +244,16 @@ class MpcRunner:
         env: a SocialNavEnv: its `Simulation`, robot, termination rule and time limit are used.
         nav_config: the MPC's parameters; default the shipped ``social_mpc.yaml``.
         name: the record's ``controller``.
+        navigator: a Navigator to use (e.g. another runner's, already compiled); it must have
+            been built with ``nav_config``; default a new one.
     """
 
     def __init__(self, env: SocialNavEnv, nav_config: NavConfig | None = None,
-                 name: str = "mpc") -> None:
+                 name: str = "mpc", navigator: Navigator | None = None) -> None:
         self.env = env
         self.cfg = nav_config or shipped_nav_config()
         self.bounds = RobotBounds.from_robot(env.limits, env.model.base_radius_m)
-        self.navigator = Navigator(self.cfg, self.bounds)
+        self.navigator = navigator or Navigator(self.cfg, self.bounds)
         self.name = name
         self.margin_m = self.bounds.radius_m + self.cfg.mpc.inflation_m
         self.dt_s = 1.0 / self.cfg.node.rate_hz

@@ -294,6 +294,22 @@ def markdown_table(rows: Sequence[Mapping[str, float]], title: str | None = None
     return "\n".join(out) + "\n"
 
 
+
+def markdown_comparison(rows: Mapping[str, Sequence[Mapping[str, float]]],
+                        table: Sequence[Metric] = TABLE) -> str:
+    """The controllers side by side (a column each): mean [95 % CI] per metric."""
+    names = list(rows)
+    sums = {n: summarise(rows[n], table) for n in names}
+    out = ["| metric | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|"]
+    for m in table:
+        cells = []
+        for n in names:
+            s = sums[n][m.key]
+            ci = f" [{_fmt(s.low)}, {_fmt(s.high)}]" if math.isfinite(s.low) else ""
+            cells.append(_fmt(s.mean) + ci)
+        out.append(f"| {m.label} | " + " | ".join(cells) + " |")
+    return "\n".join(out) + "\n"
+
 def write_csv(path: str | Path, rows: Sequence[Mapping[str, Any]]) -> Path:
     """Rows (dicts with the same keys) as CSV with a header; returns the path."""
     path = Path(path)

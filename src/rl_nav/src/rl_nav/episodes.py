@@ -235,25 +235,42 @@ def true_people(obs: SimObservation) -> dict[str, PersonState]:
                               p.id) for p in obs.people}
 
 
+@dataclass
+class _SharedNavigator:
+    """A Navigator and the clock it has seen so far (s)."""
+
+    navigator: Navigator
+    clock_s: float = 0.0
+
+
+_NAVIGATORS: dict[tuple[NavConfig, RobotBounds], _SharedNavigator] = {}
+
+
 class MpcRunner:
     """The social MPC's Navigator, sim-direct, on ``env``'s simulation (see the module doc).
 
-    One Navigator serves every episode (its jitted solver compiles once, at the first step).
+    One Navigator per configuration serves every episode and every runner of the process: its
+    jitted solver compiles at its first solve (5-20 s on a busy 2-core machine), once. The
+    Navigator's clock runs on across episodes (each starts ``memory_s`` + 1 s after the last
+    one ended), so that its memory of people forgets the previous episode's, and an idle step
+    after each episode zeroes its last command, as the node's loop does between goals.
 
     Args:
         env: a SocialNavEnv: its `Simulation`, robot, termination rule and time limit are used.
         nav_config: the MPC's parameters; default the shipped ``social_mpc.yaml``.
         name: the record's ``controller``.
-        navigator: a Navigator to use (e.g. another runner's, already compiled); it must have
-            been built with ``nav_config``; default a new one.
     """
 
     def __init__(self, env: SocialNavEnv, nav_config: NavConfig | None = None,
-                 name: str = "mpc", navigator: Navigator | None = None) -> None:
+                 name: str = "mpc") -> None:
         self.env = env
         self.cfg = nav_config or shipped_nav_config()
         self.bounds = RobotBounds.from_robot(env.limits, env.model.base_radius_m)
-        self.navigator = navigator or Navigator(self.cfg, self.bounds)
+        key = (self.cfg, self.bounds)
+        if key not in _NAVIGATORS:
+            _NAVIGATORS[key] = _SharedNavigator(Navigator(self.cfg, self.bounds))
+        self._shared = _NAVIGATORS[key]
+        self.navigator = self._shared.navigator
         self.name = name
         self.margin_m = self.bounds.radius_m + self.cfg.mpc.inflation_m
         self.dt_s = 1.0 / self.cfg.node.rate_hz
@@ -289,16 +306,16 @@ class MpcRunner:
             if state.collisions:
                 outcome, hit = COLLISION, state.collisions[0].obstacle
                 message = f"collision with {hit}"
-                self.navigator.cancel()
             elif env.reached(state.pose_map, distance):
                 outcome, message = SUCCESS, "goal reached"
-                self.navigator.cancel()
             elif state.t_s >= limit_s - 1e-9:
                 outcome = TIMEOUT
                 message = f"{limit_s:.0f} s without reaching the goal ({distance:.2f} m left)"
-                self.navigator.cancel()
             elif state.t_s - t_map >= 1.0 / cfg.node.map_rate_hz - 1e-9:
                 obstacles, t_map = self._obstacles(sim, state, mask, static_cost), state.t_s
+        self.navigator.cancel()
+        self.navigator.step(self._observe(sim, state, mask, obstacles))  # idle: command zeroed
+        self._shared.clock_s += state.t_s + cfg.modes.memory_s + 1.0
         path = global_path(mask, scenario.start, scenario.goal, cfg, env.robot_radius_m)
         return rec.record(self.name, scenario, outcome, message, hit, self.dt_s,
                           env.robot_radius_m, env.cfg.termination.goal_tolerance_m, path)
@@ -315,9 +332,8 @@ class MpcRunner:
                                          true_people(state).values())
         return maps.mpc_obstacles(static_cost, win, dynamic, self.margin_m)
 
-    @staticmethod
-    def _observe(sim: Simulation, state: SimObservation, mask: Grid,
+    def _observe(self, sim: Simulation, state: SimObservation, mask: Grid,
                  obstacles: Grid) -> Observation:
         groups = {g: tuple(m) for g, m in sim.people.groups().items()} if sim.people else {}
-        return Observation(state.t_s, tuple(state.pose_map), true_people(state), groups, mask,
-                           obstacles)
+        return Observation(self._shared.clock_s + state.t_s, tuple(state.pose_map),
+                           true_people(state), groups, mask, obstacles)

@@ -85,10 +85,16 @@ def test_the_mpc_stops_at_the_env_time_limit(mpc):
     config = replace(config, termination=replace(config.termination, max_steps=3))
     short = SocialNavEnv(config=config)
     scenario = evaluation_scenarios(1, short.robot_radius_m)[0]
-    rec = MpcRunner(short, mpc.cfg, navigator=mpc.navigator).run(scenario)
+    runner = MpcRunner(short)
+    assert runner.navigator is mpc.navigator  # one per configuration: compiled once
+    rec = runner.run(scenario)
     assert rec.outcome == "timeout", rec.message
     assert rec.t_s[-1] == pytest.approx(3 * config.control.period_s)  # 6 MPC steps of 0.1 s
     assert rec.people_xy.shape[1] == 5 and np.isfinite(rec.people_xy).all()
+    assert set(runner.navigator.memory) == set(rec.people_ids)
+    # the next episode, in an empty room, starts with a Navigator that remembers nobody
+    runner.run(generate_scenario(3, short.robot_radius_m, EMPTY_ROOM))
+    assert not runner.navigator.memory and not runner.navigator.u_prev.any()
 
 
 def test_a_policy_through_the_env_reaches_the_goal(env, room):

@@ -108,7 +108,7 @@ def _load(parser: argparse.ArgumentParser, path: Path) -> Any:
         parser.error(f"no policy file {path}")
     try:
         return Policy.load(path)
-    except (ValueError, OSError) as err:
+    except (ValueError, OSError, KeyError) as err:
         parser.error(f"cannot load the policy {path}: {err}")
 
 

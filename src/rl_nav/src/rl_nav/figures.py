@@ -2,7 +2,7 @@
 
 `comparison_figure(world, records, rows, path)` writes one PNG: on the left, one episode of
 every controller over the map (walls as lines, furniture filled, the people's true tracks dotted
-with a dot where each started, the robot's path solid, start triangle, goal star, the MPC's
+with a grey dot where each started, the robot's path solid, start triangle, goal star, the MPC's
 global path dashed grey), as the seed's figure 3.6 shows MPC and RL on one scene; on the right,
 the distributions of six metrics over all episodes, one box per controller (the dots are the
 episodes).
@@ -63,7 +63,7 @@ def draw_episode(ax: Any, record: Any, colour: str, label: str) -> None:
         ax.plot(track[:, 0], track[:, 1], ":", color=colour, lw=1.0, alpha=0.6)
         first = track[np.isfinite(track[:, 0])][:1]
         if len(first):
-            ax.plot(first[0, 0], first[0, 1], "o", color=colour, ms=5, alpha=0.6)
+            ax.plot(first[0, 0], first[0, 1], "o", color="dimgrey", ms=5)  # the same for all
     xy = np.asarray(record.poses, float)[:, :2]
     ax.plot(xy[:, 0], xy[:, 1], "-", color=colour, lw=2.0,
             label=f"{label}: {record.outcome}, {record.t_s[-1] - record.t_s[0]:.1f} s")
@@ -99,6 +99,10 @@ def comparison_figure(world: World, records: Mapping[str, Any],
         positions = [k for k, d in enumerate(data) if d]
         if positions:
             sub.boxplot([data[k] for k in positions], positions=positions, widths=0.5)
+        else:
+            sub.text(0.5, 0.5, "no episode defines it", ha="center", va="center",
+                     transform=sub.transAxes, color="grey")
+            sub.set_yticks([])
         for k, d in enumerate(data):
             jitter = np.linspace(-0.12, 0.12, len(d)) if len(d) > 1 else np.zeros(len(d))
             sub.plot(k + jitter, d, ".", color=COLOURS[k % len(COLOURS)], alpha=0.6)

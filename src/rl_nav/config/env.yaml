@@ -19,13 +19,16 @@ termination:
   goal_tolerance_m: 0.3
   heading_tolerance_rad: null   # null: reaching the position is enough
   max_steps: 300                # truncation
-reward:                    # per step; penalties are magnitudes (subtracted)
+reward:                    # per step; penalties are magnitudes (subtracted). Scale: full speed
+                           # gains at most 0.08 m of progress per step, so a penalty per step
+                           # above that outweighs any progress (0.2 for the personal ring did:
+                           # a first D3QN run learnt to stand and turn among people)
   progress: 1.0            # x metres gained toward the goal
   success_bonus: 10.0
   collision_penalty: 10.0
-  intimate_penalty: 1.0    # x depth into the intimate zone, (r_i - d) / r_i
-  personal_penalty: 0.2    # x depth into the personal ring, (r_p - max(d, r_i)) / (r_p - r_i)
+  intimate_penalty: 0.25   # x depth into the intimate zone, (r_i - d) / r_i
+  personal_penalty: 0.03   # x depth into the personal ring, (r_p - max(d, r_i)) / (r_p - r_i)
   time_penalty: 0.01
-  smoothness_penalty: 0.05 # x (|dv| / v_range + |dw| / w_range)
+  smoothness_penalty: 0.01 # x (|dv| / v_range + |dw| / w_range)
   intimate_radius_m: 0.45  # d: edge-to-edge distance, robot disc to the nearest person's disc
   personal_radius_m: 1.2

@@ -16,7 +16,7 @@ algorithms:
     gamma: 0.98
     train_freq: 4          # vectorised steps (x envs transitions) per gradient step
     gradient_steps: 1
-    target_update_interval: 4000
+    target_update_interval: 2000
     exploration_fraction: 0.1
     exploration_final_eps: 0.05
   ddqn: *dqn

@@ -48,17 +48,16 @@ import yaml
 from ari_fake_robot.local_grid import LocalGridConfig
 from ari_fake_robot.simulation import SimObservation, Simulation, SimulationConfig
 from gymnasium import spaces
-from spring_common.people import wrap_angle
-from spring_common.robot_model import BaseLimits, Frames, RobotModel
-
-from social_mpc_nav.config import PlannerParams
 from social_mpc_nav.global_path import GlobalPlanner, PlanningError
 from social_mpc_nav.grid import Grid
+from spring_common.people import wrap_angle
+from spring_common.robot_model import BaseLimits, Frames, RobotModel
 
 from rl_nav.actions import N_DISCRETE_ACTIONS, to_velocity
 from rl_nav.env_config import EnvConfig, load_env_config
 from rl_nav.observation import ObservationBuilder
 from rl_nav.scenarios import Scenario, ScenarioConfig, generate_scenario
+from social_mpc_nav.config import PlannerParams
 
 BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
 

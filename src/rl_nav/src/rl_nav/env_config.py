@@ -64,10 +64,10 @@ class RewardConfig:
     progress: float = 1.0              # per metre of distance to the goal gained
     success_bonus: float = 10.0
     collision_penalty: float = 10.0
-    intimate_penalty: float = 1.0      # times depth into the intimate zone (0..1)
-    personal_penalty: float = 0.2      # times depth into the personal ring (0..1)
+    intimate_penalty: float = 0.25     # times depth into the intimate zone (0..1)
+    personal_penalty: float = 0.03     # times depth into the personal ring (0..1)
     time_penalty: float = 0.01
-    smoothness_penalty: float = 0.05   # times |dv|/v_range + |dw|/w_range
+    smoothness_penalty: float = 0.01   # times |dv|/v_range + |dw|/w_range
     intimate_radius_m: float = 0.45    # edge-to-edge distance robot disc to person disc
     personal_radius_m: float = 1.2
 

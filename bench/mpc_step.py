@@ -156,8 +156,7 @@ def run(solver: str, n_people: int, bounds: RobotBounds) -> dict:
             return out
         return wrapper
 
-    nav.solver.solve = timed(nav.solver.solve)
-    nav._mpc_people, nav._mpc_groups = timed(nav._mpc_people), timed(nav._mpc_groups)
+    nav.controller.control = timed(nav.controller.control)  # packing people/groups + solve
     state = np.array(START)
     goal = Goal(Target.POSE, Mode.GO_TO, pose=GOAL)
     people, groups = observe(sim)

@@ -7,7 +7,9 @@ people present (its own, then loop walkers across the room), the robot driving a
 ``config/fake_ari.yaml``, one base substep per step), with the local-grid observation computed
 at every step. Printed: steps per second and the ratio to real time (simulated seconds per
 wall-clock second; the goal of issue 11 is >= 1000x), then the same without the local grid,
-and where the time of one step goes (each part timed separately, the same calls as `step`).
+then rl_nav's environment step with its default observation (the static map's crop instead of
+the range sensor, 0.2 s per step), and where the time of one step goes (each part timed
+separately, the same calls as `step`).
 
 Run:  .venv/bin/python3 bench/sim_step.py [--steps 500] [--people 10]
 (a sourced workspace is not needed). No asserts: it prints numbers.
@@ -114,6 +116,25 @@ def breakdown(sim: Simulation, dt: float, steps: int) -> dict[str, float]:
     return {name: 1e3 * s / steps for name, s in parts.items()}
 
 
+def env_rate(n_people: int, steps: int) -> tuple[float, float]:
+    """rl_nav's `SocialNavEnv` with its default observation (the static map's crop, no ray
+    casting), random actions, resets included: (env steps/s, simulated s per wall-clock s)."""
+    from rl_nav.env import SocialNavEnv
+    from rl_nav.scenarios import ScenarioConfig
+
+    env = SocialNavEnv("discrete", scenario_config=ScenarioConfig(
+        n_people=(n_people, n_people), goal_weights={"pose": 1.0}))
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        *_, terminated, truncated, _ = env.step(env.action_space.sample())
+        if terminated or truncated:
+            env.reset()
+    rate = steps / (time.perf_counter() - t0)
+    return rate, rate * env.cfg.control.period_s
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--steps", type=int, default=500)
@@ -132,6 +153,9 @@ def main() -> None:
           f"real time (goal 1000x: {with_grid / rate_hz / 1000:.3f} of it)")
     print(f"step without local grid: {without:8.1f} steps/s  = {without / rate_hz:7.2f}x "
           f"real time; the grid costs {without / with_grid:.1f}x")
+    env_steps, env_speed = env_rate(args.people, args.steps)
+    print(f"rl_nav env step (static-map observation, 0.2 s): {env_steps:8.1f} steps/s = "
+          f"{env_speed:7.2f}x real time")
     parts = breakdown(sim, dt, max(args.steps // 2, 50))
     total = sum(parts.values())
     print(f"where one step's {total:.2f} ms go:")

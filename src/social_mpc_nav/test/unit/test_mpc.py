@@ -83,7 +83,9 @@ def test_passes_a_walking_person_at_a_distance(box_world, bounds, config):
     assert math.hypot(states[-1, 0] - 3.5, states[-1, 1]) < 0.1
 
 
-@pytest.mark.parametrize("cls", SOLVERS)
+# the fast solver only: the reference (SLSQP, SPRING's gridded social cost) takes one to two
+# minutes for this scene on a 2-core machine; the o-space terms are the fast solver's objective
+@pytest.mark.parametrize("cls", [FastSolver])
 def test_goes_around_a_group_never_between_its_members(cls, box_world, bounds, config):
     # the group's space weakened as a JOIN does near its end: only the o-space disk keeps the
     # robot from threading the gap between two members (here: straight across the group)

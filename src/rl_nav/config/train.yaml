@@ -26,6 +26,15 @@ algorithms:
     n_steps: 16
     gamma: 0.98
     ent_coef: 0.01
+  ppo:
+    learning_rate: 3.0e-4
+    n_steps: 256           # per environment: 1024 transitions per update with 4 environments
+    batch_size: 256
+    n_epochs: 4
+    gamma: 0.99
+    gae_lambda: 0.95
+    clip_range: 0.2
+    ent_coef: 0.01
   ddpg: &offpolicy_continuous
     learning_rate: 3.0e-4
     buffer_size: 100000

@@ -16,7 +16,7 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 import torch as th
 from gymnasium import spaces
-from stable_baselines3 import A2C, DDPG, DQN, SAC, TD3
+from stable_baselines3 import A2C, DDPG, DQN, PPO, SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, create_mlp
@@ -157,6 +157,9 @@ ALGORITHMS: dict[str, type[BaseAlgorithm]] = {
     "td3": TD3,
     "a2c": A2C,
     "sac": SAC,
+    # beyond the seed's seven: SB3's PPO, the usual first choice for on-policy training, here
+    # because it trains a usable policy within the hour on two cores (see policies/default.md)
+    "ppo": PPO,
 }
 
 ActionKind = Literal["discrete", "continuous"]
@@ -170,6 +173,7 @@ SUPPORTED_ACTION_KINDS: dict[str, frozenset[str]] = {
     "td3": frozenset({"continuous"}),
     "sac": frozenset({"continuous"}),
     "a2c": frozenset({"discrete", "continuous"}),
+    "ppo": frozenset({"discrete", "continuous"}),
 }
 
 # A2C acts on the same 28 (v, w) pairs as the DQN family, so that on-policy vs off-policy is
@@ -180,7 +184,7 @@ ACTION_KIND: dict[str, ActionKind] = {
 }
 
 # Algorithms whose SB3 policies take share_features_extractor (the DQN family has one Q-network).
-_ACTOR_CRITIC = frozenset({"a2c", "ddpg", "td3", "sac"})
+_ACTOR_CRITIC = frozenset({"a2c", "ppo", "ddpg", "td3", "sac"})
 
 
 def algorithm(name: str) -> type[BaseAlgorithm]:

@@ -186,13 +186,13 @@ def test_plain_q_network_fails_the_dueling_identity() -> None:
 
 
 def test_registry_and_action_kinds() -> None:
-    assert set(ALGORITHMS) == {"dqn", "ddqn", "d3qn", "ddpg", "td3", "a2c", "sac"}
+    assert set(ALGORITHMS) == {"dqn", "ddqn", "d3qn", "ddpg", "td3", "a2c", "sac", "ppo"}
     assert ALGORITHMS["ddqn"] is DDQN and ALGORITHMS["d3qn"] is D3QN and ALGORITHMS["sac"] is SAC
-    assert [n for n in ALGORITHMS if is_discrete(n)] == ["dqn", "ddqn", "d3qn", "a2c"]
+    assert [n for n in ALGORITHMS if is_discrete(n)] == ["dqn", "ddqn", "d3qn", "a2c", "ppo"]
     assert {action_kind(n) for n in ("ddpg", "td3", "sac")} == {"continuous"}
     assert action_kind("D3QN") == "discrete"
     with pytest.raises(ValueError):
-        action_kind("ppo")
+        action_kind("trpo")
 
 
 def test_encoder_policy_kwargs() -> None:

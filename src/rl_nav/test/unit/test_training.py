@@ -19,7 +19,8 @@ NODES = Path(__file__).resolve().parents[2] / "nodes"
 TINY_ENV = {"observation": {"size_m": 3.2, "resolution_m": 0.2}, "termination": {"max_steps": 40}}
 TINY_ENCODER = "{features_dim: 16, cnn_channels: [4, 8], grid_features_dim: 16}"
 OFF_POLICY = ["learning_starts=30", "buffer_size=400", "batch_size=8"]
-SETTINGS = {"dqn": OFF_POLICY + ["target_update_interval=50"], "a2c": ["n_steps=8"]}
+SETTINGS = {"dqn": OFF_POLICY + ["target_update_interval=50"], "a2c": ["n_steps=8"],
+            "ppo": ["n_steps=16", "batch_size=16", "n_epochs=1"]}
 for name in ("ddqn", "d3qn"):
     SETTINGS[name] = SETTINGS["dqn"]
 for name in ("ddpg", "td3", "sac"):

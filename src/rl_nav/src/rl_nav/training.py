@@ -116,8 +116,8 @@ def train(algo: str, steps: int, seed: int, out: str | Path, n_envs: int = 1,
     env = make_vec_env(n_envs, seed, kind, env_config, scenarios, out / "monitor")
     try:
         cls = ALGORITHMS[algo]
-        if resume is not None:
-            model = cls.load(resume, env=env, device="cpu")
+        if resume is not None:  # --set values override the checkpoint's own (SB3's load)
+            model = cls.load(resume, env=env, device="cpu", **dict(overrides or {}))
         else:
             model = cls("MultiInputPolicy", env, seed=seed, device="cpu", verbose=0,
                         policy_kwargs=encoder_policy_kwargs(algo, **encoder), **hyper)
@@ -136,7 +136,7 @@ def train(algo: str, steps: int, seed: int, out: str | Path, n_envs: int = 1,
     write_settings(out / "policy.yaml", algo, kind, env_config, **settings,
                    timesteps=int(model.num_timesteps), wall_time_s=round(wall_s, 1),
                    resumed_from=str(resume) if resume is not None else None)
-    plot_curve(out, out / "curve.png")
+    plot_curve(out / "curve.png", (out, None))
     return out / "policy.zip"
 
 
@@ -155,26 +155,41 @@ def episodes(run: str | Path) -> np.ndarray:
     return np.sort(np.array(rows, dtype=dtype), order="t")
 
 
-def plot_curve(run: str | Path, png: str | Path, window: int = 100) -> None:
-    """Success rate and return (running means over ``window`` episodes) against env steps."""
+def plot_curve(png: str | Path, *segments: tuple[str | Path, int | None],
+               window: int = 100) -> None:
+    """Success rate and return (running means over ``window`` episodes) against env steps.
+
+    ``segments``: (run folder, steps kept or None for all) in training order; a resumed run
+    continues the previous one's curve (``(first, 150_000), (resumed, None)``: the first run up
+    to the checkpoint that was resumed)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    table = episodes(run)
+    lengths, returns, successes = [], [], []
+    for run, keep in segments:
+        table = episodes(run)
+        if keep is not None:
+            table = table[np.cumsum(table["l"]) <= keep]
+        lengths.append(table["l"])
+        returns.append(table["r"])
+        successes.append(table["is_success"])
+    steps, r, ok = (np.cumsum(np.concatenate(lengths)), np.concatenate(returns),
+                    np.concatenate(successes))
     fig, (ax_s, ax_r) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
-    if len(table):
-        steps = np.cumsum(table["l"])
-        k = min(window, len(table))
+    if len(steps):
+        k = min(window, len(steps))
         kernel = np.ones(k) / k
-        smooth = lambda v: np.convolve(v, kernel, mode="valid")  # noqa: E731
-        ax_s.plot(steps[k - 1:], smooth(table["is_success"]))
-        ax_r.plot(steps[k - 1:], smooth(table["r"]))
+        ax_s.plot(steps[k - 1:], np.convolve(ok, kernel, mode="valid"))
+        ax_r.plot(steps[k - 1:], np.convolve(r, kernel, mode="valid"))
+    for _run, keep in segments[:-1]:
+        if keep is not None:
+            ax_s.axvline(keep, color="grey", lw=0.8, ls="--")
     ax_s.set_ylabel(f"success (mean of {window})")
     ax_s.set_ylim(0, 1)
     ax_r.set_ylabel("episode return")
     ax_r.set_xlabel("environment steps")
-    ax_s.set_title(f"training run {Path(run).name}")
+    ax_s.set_title("training: " + " + ".join(Path(run).name for run, _ in segments))
     fig.tight_layout()
     fig.savefig(png, dpi=100)
     plt.close(fig)

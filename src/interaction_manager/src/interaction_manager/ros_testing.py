@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import re
 import threading
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import rospy
@@ -21,14 +22,37 @@ from spring_nvb_msgs.msg import PlanStatus, RobotSpeech, SocialState
 from spring_nvb_msgs.srv import GetPlanStatus, ListPlans, StartPlan, StopPlan
 
 NS = "/interaction_manager"
-_INCLUDE = re.compile(r'<include\s+file="\$\(find (\w+)\)/launch/([\w.]+\.launch)"')
+_FILE = re.compile(r"\$\(find (\w+)\)/launch/([\w.]+\.launch)")
+_EVAL = re.compile(r"\$\(eval (.*)\)")
+_ARG = re.compile(r"\$\(arg (\w+)\)")
 
 
 def behaviour_launches(stack_launch: str | Path) -> list[tuple[str, str]]:
-    """(package, launch file) of each behaviour server stack.launch includes: everything but
+    """(package, launch file) of each behaviour server stack.launch includes with its default
+    arguments (an ``if``/``unless`` condition is evaluated on the args' defaults, as roslaunch
+    would: the default ``controller:=mpc`` gives social_mpc_nav, not rl_nav): everything but
     the robot (spring_bringup) and the interaction manager itself."""
-    found = _INCLUDE.findall(Path(stack_launch).read_text())
-    return [(pkg, f) for pkg, f in found if pkg not in ("spring_bringup", "interaction_manager")]
+    root = ET.parse(stack_launch).getroot()
+    defaults = {a.get("name"): a.get("default") for a in root.iter("arg") if a.get("default")}
+    out = []
+    for include in root.iter("include"):
+        match = _FILE.fullmatch(include.get("file", ""))
+        if match is None or match.group(1) in ("spring_bringup", "interaction_manager"):
+            continue
+        if include.get("if") is not None and not _condition(include.get("if"), defaults):
+            continue
+        if include.get("unless") is not None and _condition(include.get("unless"), defaults):
+            continue
+        out.append((match.group(1), match.group(2)))
+    return out
+
+
+def _condition(text: str, defaults: dict[str, str]) -> bool:
+    """A launch file's ``$(eval ...)`` or ``$(arg ...)`` condition on the args' defaults."""
+    if (m := _EVAL.fullmatch(text)) is not None:
+        return bool(eval(m.group(1), {"__builtins__": {}}, {"arg": defaults.__getitem__}))
+    value = _ARG.sub(lambda a: defaults[a.group(1)], text).strip().lower()
+    return value in ("1", "true")
 
 
 class ManagerClient:

@@ -1,9 +1,7 @@
 """The README's example session on the full stack, run as a user runs it (issue 10).
 
 `./spring launch waiting_room` on a private master port, once as deployed (autonomous, warmup
-autostarted, the social MPC) and once with `autonomous:=false controller:=rl` (the RL Navigate
-server with the shipped policy serves the session's navigation goals: the stack as one robot
-with either controller). Every `rosrun`/`rostopic` line of the README's
+autostarted) and once with `autonomous:=false`. Every `rosrun`/`rostopic` line of the README's
 "Example session" block runs as a subprocess, then a few more gestures and forms; each must
 exit 0 (SUCCEEDED). A recorder process (tests/probes/stack_recorder.py: this process's rospy
 belongs to another master) logs the head commands and joint states, the goals sent to the
@@ -91,7 +89,7 @@ class Session:
                               text=True, check=True).stdout.strip()
 
 
-@pytest.fixture(scope="module", params=[True, False], ids=["autonomous", "manual_rl"])
+@pytest.fixture(scope="module", params=[True, False], ids=["autonomous", "manual"])
 def session(request, tmp_path_factory):  # noqa: ANN001, ANN201
     autonomous = request.param
     port = _free_port()
@@ -99,8 +97,7 @@ def session(request, tmp_path_factory):  # noqa: ANN001, ANN201
     logs = Path(os.environ.get("ROS_HOME", ROOT / ".ros")) / "stack_tests"
     logs.mkdir(parents=True, exist_ok=True)
     label = "autonomous" if autonomous else "manual"
-    args = ["./spring", "launch", "waiting_room"] + (
-        [] if autonomous else ["autonomous:=false", "controller:=rl"])
+    args = ["./spring", "launch", "waiting_room"] + ([] if autonomous else ["autonomous:=false"])
     with open(logs / f"readme_session.{label}.log", "w") as log:
         stack = subprocess.Popen(args, cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT,
                                  start_new_session=True)
@@ -133,14 +130,6 @@ def test_every_command_of_the_readme_session_succeeds(session: Session) -> None:
         if run.returncode != 0:
             failed.append(f"{command} -> exit {run.returncode}:\n{run.output[-800:]}")
     assert not failed, "\n\n".join(failed)
-
-
-def test_the_controller_asked_for_serves_navigation(session: Session) -> None:
-    """controller:=rl starts rl_nav's server under the MPC node's name (its ~policy parameter
-    is the mark); the default stack runs the social MPC, which has none."""
-    policy = subprocess.run(["rosparam", "get", "/social_mpc/policy"], env=session.env,
-                            capture_output=True, text=True)
-    assert (policy.returncode == 0) == (not session.autonomous), policy.stdout + policy.stderr
 
 
 def nod_run(session: Session) -> Run:

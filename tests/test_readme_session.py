@@ -32,6 +32,7 @@ from spring_common.testing import wait_for
 ROOT = Path(__file__).resolve().parents[1]
 RECORDER = ROOT / "tests" / "probes" / "stack_recorder.py"
 MANAGER = "/interaction_manager"
+CLAIM_SKEW_S = 0.5  # how much earlier than its claim a command may reach the recorder
 # beyond the README's own lines (which have nod, wave, and navigate's --pose and --person forms)
 EXTRA = [
     "rosrun gesture_generation gesture.py bow",
@@ -149,10 +150,14 @@ def test_the_head_follows_the_nod_and_only_the_gesture_writes_to_it(session: Ses
                     nod.end)
     writers = {c["sender"] for c in session.records("head_command")
                if taken <= c["t"] <= released}
-    assert writers == {"/gesture_server"}, f"head written by {writers} during the nod"
+    assert writers <= {"/gesture_server"}, f"head written by {writers} during the nod"
 
-    trajectory = next(c for c in session.records("head_command")
-                      if taken <= c["t"] <= released and len(c["points"]) > 1)
+    # The claim and the command come on two topics, in no fixed order at the recorder: the
+    # gesture's trajectory may be stamped a moment before its claim.
+    trajectory = next((c for c in session.records("head_command")
+                       if c["sender"] == "/gesture_server" and len(c["points"]) > 1
+                       and taken - CLAIM_SKEW_S <= c["t"] <= released), None)
+    assert trajectory is not None, f"no head trajectory of the gesture server by {released}"
     states = [(r["t"], r["head"]) for r in session.records("joint_states")]
     t0 = trajectory["t"]
     before = [h for t, h in states if t <= t0][-1]

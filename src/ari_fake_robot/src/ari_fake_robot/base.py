@@ -32,15 +32,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.ndimage import distance_transform_edt
+from spring_common.people import wrap_angle  # noqa: F401 - also this module's API
 from spring_common.robot_model import BaseLimits, RobotModel
 from spring_common.world import OccupancyGrid
 
 Pose = tuple[float, float, float]
 
-
-def wrap_angle(a: float) -> float:
-    """Angle wrapped into [-pi, pi)."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @dataclass(frozen=True)

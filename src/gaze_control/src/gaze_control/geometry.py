@@ -27,16 +27,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from spring_common.people import wrap_angle  # noqa: F401 - also this module's API
 from spring_common.robot_model import Joint, RobotModel, RobotModelError
 
 
 class GazeGeometryError(ValueError):
     """A target cannot be looked at (too close to the eyes, not finite)."""
 
-
-def wrap_angle(a: float) -> float:
-    """Angle wrapped into [-pi, pi)."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def direction_angles(p: Sequence[float]) -> tuple[float, float]:

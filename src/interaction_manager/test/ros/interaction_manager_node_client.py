@@ -415,8 +415,8 @@ class TestInteractionManagerNode(unittest.TestCase):
             self.assertEqual(state.hold_remaining_s, math.inf)
             self.assertTrue(state.summary.startswith("held: goals of other clients"), state.summary)
             # the server runs the other client's goal once the manager's has returned preempted
-            wait_for(lambda: nav.goals and nav.goals[-1].target_type == NavigateGoal.TARGET_POSE, 5.0,
-                     "the other client's goal executing")
+            wait_for(lambda: nav.goals and nav.goals[-1].target_type == NavigateGoal.TARGET_POSE,
+                     5.0, "the other client's goal executing")
             executed = len(nav.goals)  # a goal of the manager now is not sent at all
             self.assertTrue(self.start("approach_and_greet", ["target=p7"]).success)
             p = self.wait_state("approach_and_greet", "failed", 10.0)

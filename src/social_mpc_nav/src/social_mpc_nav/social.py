@@ -32,6 +32,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from spring_common.people import wrap_angle  # noqa: F401 - also this module's API
 
 # Columns of a packed people array (P, PERSON_COLUMNS).
 PX, PY, PYAW, PVX, PVY, POMEGA, PSCALE, PMASK = range(8)
@@ -262,7 +263,3 @@ def in_field_of_view(person: PersonState, x: float, y: float, fov_rad: float) ->
     bearing = math.atan2(y - person.y, x - person.x)
     return abs(wrap_angle(bearing - person.yaw)) <= 0.5 * fov_rad
 
-
-def wrap_angle(a):
-    """Angle wrapped into [-pi, pi) (floats or arrays)."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi

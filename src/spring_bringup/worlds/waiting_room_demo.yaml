@@ -40,7 +40,7 @@ obstacles:
 places:
   reception_desk: [2.5, 2.9, 1.5708]     # in front of the desk, facing it
   entrance: [3.2, 0.0, 0.0]              # inside the doorway to the corridor, facing it
-  waiting_area: [-3.8, -2.0, -1.5708]    # in front of the chairs, facing them
+  waiting_area: [-3.8, -1.75, -1.5708]   # in front of the chairs, facing them, 1.2 m from p1
   robot_home: [-1.0, 0.0, 0.0]           # the robot's start
 robot:
   pose: [-1.0, 0.0, 0.0]

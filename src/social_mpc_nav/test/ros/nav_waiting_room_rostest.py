@@ -130,7 +130,7 @@ class NavWaitingRoom(unittest.TestCase):
         self.assertGreater(self.trace.path_length(t0, t1), 1.0)
 
     def test_03_reach_a_pose_across_the_waiting_room(self):
-        goal = (-3.8, -2.0, -math.pi / 2)  # waiting_area, in front of the seated p1
+        goal = (-3.8, -1.75, -math.pi / 2)  # waiting_area: 1.2 m in front of the seated p1
         res, t0 = self.nav.run(120.0, pose=goal, timeout=110.0)
         t1 = rospy.get_time()
         self.assertEqual(res.status, NavigateResult.SUCCEEDED, res.message)

@@ -29,15 +29,15 @@ env:
     smoothness_penalty: 0.01
     intimate_radius_m: 0.45
     personal_radius_m: 1.2
-seed: 0
+seed: 1
 n_envs: 2
 steps: 400000
 hyperparameters:
   learning_rate: 0.0003
   buffer_size: 100000
   learning_starts: 5000
-  batch_size: 32
-  gamma: 0.98
+  batch_size: 64
+  gamma: 0.99
   train_freq: 4
   gradient_steps: 1
   target_update_interval: 2000
@@ -54,8 +54,12 @@ scenario:
     walking: 0.5
     group: 0.1
   goal_weights:
-    pose: 1.0
+    pose: 0.6
+    person: 0.2
+    group: 0.2
 timesteps: 150000
-wall_time_s: 2070.0
-checkpoint: checkpoints/d3qn_150000_steps.zip of the run `train.py --algo d3qn --steps
-  400000 --seed 0 --envs 2` (stopped at 160k steps; epsilon had reached 0.05 at 40k)
+wall_time_s: 2400.0
+checkpoint: 'checkpoints/d3qn_150000_steps.zip of the run `train.py --algo d3qn --steps
+  400000 --seed 1 --envs 2 --set gamma=0.99 --set batch_size=64 --scenario ''goal_weights={pose:
+  0.6, person: 0.2, group: 0.2}''` (stopped after 59 min at 215k steps; chosen on
+  validation episodes)'

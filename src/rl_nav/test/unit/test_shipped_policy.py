@@ -1,6 +1,6 @@
 """The shipped policy (policies/default.zip): its card and settings, and what it does in seeded
-episodes: reaches goals in an empty room, passes a standing person on its right without touching
-them (and, its known failure, waits in front of one on its left)."""
+episodes: reaches goals in an empty room, and passes a standing person on either side without
+touching them."""
 
 from __future__ import annotations
 
@@ -55,20 +55,14 @@ def test_reaches_the_goal_in_an_empty_room(policy, env, goal, start):
     assert record.outcome == SUCCESS, record.message
 
 
-@pytest.mark.parametrize("side", [-0.3, -0.6, 0.0, 0.3, 0.6])
-def test_never_touches_a_standing_person_and_passes_them_on_its_right(policy, env, side):
+@pytest.mark.parametrize("side", [-0.6, -0.3, 0.0, 0.3, 0.6])
+def test_passes_a_standing_person_on_either_side_without_touching_them(policy, env, side):
     """A person stands on the way, facing the robot, ``side`` m off the line (negative: right of
-    the robot). The shipped policy passes people standing to its right; one on or left of its
-    line it waits in front of, without touching, until the 60 s limit: the failure mode its
-    card names (policies/default.md). A standing person is static and the episode noiseless,
-    so one seed says all."""
+    the robot). (The previous policy waited in front of anyone on or left of its line; this
+    one passes on both sides.) A standing person is static and the episode noiseless, so one
+    seed says all."""
     person = {"id": "p0", "pose": [0.5, side, math.pi]}
     record = run_policy(policy, scenario((3.5, 0.0, 0.0), (-3.0, 0.0, 0.0), [person]), env,
                         seed=0)
-    metrics = episode_metrics(record)
-    assert record.outcome != "collision", record.message
-    assert metrics["min_distance_people_m"] > 0.2  # edge to edge
-    if side < 0:
-        assert record.outcome == SUCCESS, record.message
-    else:
-        assert record.outcome == "timeout", "passes on the left now: update the card and test"
+    assert record.outcome == SUCCESS, record.message
+    assert episode_metrics(record)["min_distance_people_m"] > 0.2  # edge to edge

@@ -3,8 +3,10 @@
 espeak-ng's command line gives no word timings, so they come from phoneme durations: each word's
 phonemes (``espeak-ng -x``, stress marks included) give it a length weight and its stressed
 syllable; the sentence's audio gives the speech onset, offset and pauses, and the words of each
-clause share the speech between its pauses in proportion to their weights (about one frame at
-15 fps off, checked on a few sentences by ear and by spectrogram).
+clause share the speech between its pauses in proportion to their weights. Against where the
+speech of each sentence prefix spoken alone ends (itself lengthened at its end), the word ends
+differ by 0.07 s in the median and 0.17 s at the 90th percentile (103 words of 12 sentences, en+m1):
+about one frame at 15 fps, two or three at worst.
 """
 
 from __future__ import annotations

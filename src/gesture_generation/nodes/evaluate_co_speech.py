@@ -26,7 +26,10 @@ def main() -> None:
     ap.add_argument("--checkpoint", action="append", default=[], metavar="NAME=PATH")
     ap.add_argument("--ae-steps", type=int, default=3000, help="autoencoder steps if not cached")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--threads", type=int, default=1, help="torch threads (0: torch's default)")
     a = ap.parse_args()
+    if a.threads:
+        torch.set_num_threads(a.threads)
     paths = dict(c.split("=", 1) for c in a.checkpoint)
     if a.runs:
         for v in VARIANTS:

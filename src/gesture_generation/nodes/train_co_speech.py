@@ -33,7 +33,12 @@ def main() -> None:
     ap.add_argument("--warmup", type=int, default=200, help="steps before the GAN loss starts")
     ap.add_argument("--lr", type=float, default=5e-4)
     ap.add_argument("--checkpoint-every", type=int, default=500)
-    ap.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
+    ap.add_argument(
+        "--threads",
+        type=int,
+        default=1,
+        help="torch threads (default 1; 0: torch's; 2 were 10x slower on a busy 2-core machine)",
+    )
     ap.add_argument("--seed", type=int, default=0)
     a = ap.parse_args()
     if a.threads:

@@ -175,6 +175,7 @@ class GeneratorOutput(NamedTuple):
     z: torch.Tensor  # (B, style_dim)
     mu: torch.Tensor
     logvar: torch.Tensor
+    audio_feat: torch.Tensor | None  # (B, 34, 32); None for the text-only variant
 
 
 def seed_input(seed: torch.Tensor, n_frames: int = N_FRAMES) -> torch.Tensor:
@@ -233,12 +234,18 @@ class Generator(nn.Module):
         text: torch.Tensor | None = None,
         words: torch.Tensor | None = None,
         speaker: torch.Tensor | None = None,
+        audio_feat: torch.Tensor | None = None,
     ) -> GeneratorOutput:
-        """seed (B, 4, 27); audio (B, 36266); text (B, 384); words (B, 34); speaker (B,)."""
+        """seed (B, 4, 27); audio (B, 36266); text (B, 384); words (B, 34); speaker (B,).
+
+        ``audio_feat`` (B, 34, 32): the audio features of an earlier call on the same audio
+        (its ``audio_feat``), which then is not encoded again (the diversity pass).
+        """
         b = seed.shape[0]
         parts = [seed_input(seed - self.mean_pose)]
         if self.cfg.modality != "text":
-            parts.append(self.audio(audio))
+            audio_feat = self.audio(audio) if audio_feat is None else audio_feat
+            parts.append(audio_feat)
         if self.cfg.modality != "audio":
             if self.cfg.text_encoder == "tcn":
                 parts.append(self.words(words))
@@ -254,7 +261,7 @@ class Generator(nn.Module):
             h = self.transformer(self.proj(x) + self.pos[:, : x.shape[1]])
         raw = self.out(h) + self.mean_pose
         poses = torch.cat([seed, raw[:, seed.shape[1] :]], dim=1)
-        return GeneratorOutput(poses, raw, z, mu, logvar)
+        return GeneratorOutput(poses, raw, z, mu, logvar, audio_feat)
 
 
 class Discriminator(nn.Module):

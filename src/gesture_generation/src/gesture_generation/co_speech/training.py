@@ -47,7 +47,7 @@ def batch_tensors(split, idx: np.ndarray) -> dict[str, torch.Tensor]:
     }
 
 
-def run_generator(gen: Generator, batch: dict[str, torch.Tensor], speaker=None):
+def run_generator(gen: Generator, batch: dict[str, torch.Tensor], speaker=None, audio_feat=None):
     """The generator on a batch, seeded with the batch's own first 4 poses."""
     return gen(
         batch["poses"][:, :N_SEED],
@@ -55,6 +55,7 @@ def run_generator(gen: Generator, batch: dict[str, torch.Tensor], speaker=None):
         batch["text"],
         batch["words"],
         batch["speaker"] if speaker is None else speaker,
+        audio_feat,
     )
 
 
@@ -106,7 +107,7 @@ class Trainer:
         losses["rec"] = rec.item()
         if cfg.w_div > 0 and self.gen.cfg.n_speakers > 1:
             other = batch["speaker"][torch.randperm(len(target))]
-            out_b = run_generator(self.gen, batch, speaker=other)
+            out_b = run_generator(self.gen, batch, speaker=other, audio_feat=out.audio_feat)
             div = diversity(out.poses, out_b.poses, out.z, out_b.z)
             loss = loss + cfg.w_div * div
             losses["div"] = div.item()

@@ -2,7 +2,7 @@
 <package format="2">
   <name>gesture_generation</name>
   <version>0.1.0</version>
-  <description>ARI's gesture library and the gesture action server (iconic gestures; co-speech gestures later).</description>
+  <description>ARI's gesture library and the gesture action server (iconic gestures), and the ROS-free core of the co-speech gesture generator.</description>
   <maintainer email="team@spring-nvb.invalid">SPRING NVB team</maintainer>
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>

@@ -109,33 +109,24 @@ def test_windows_cover_long_utterances():
         dataset.window_starts(20)
 
 
+def generate_tiny(path) -> dict:
+    """8 sentences by 2 speakers, seed 5, a quarter of the sentences held out."""
+    return dataset.generate(
+        path, 8, seed=5, speakers=dataset.SPEAKERS[:2], test_fraction=0.25, encoder=fake_encoder()
+    )
+
+
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory):
     if shutil.which("espeak-ng") is None:
         pytest.skip("espeak-ng missing")
     d = tmp_path_factory.mktemp("cospeech")
-    meta = dataset.generate(
-        d / "a",
-        8,
-        seed=5,
-        speakers=dataset.SPEAKERS[:2],
-        test_fraction=0.25,
-        encoder=fake_encoder(),
-    )
-    return d, meta
+    return d, generate_tiny(d / "a")
 
 
 def test_generated_data_is_reproducible(tiny):
     d, meta = tiny
-    again = dataset.generate(
-        d / "b",
-        8,
-        seed=5,
-        speakers=dataset.SPEAKERS[:2],
-        test_fraction=0.25,
-        encoder=fake_encoder(),
-    )
-    assert again == meta
+    assert generate_tiny(d / "b") == meta
     for split in ("train", "test"):
         a, _ = dataset.load_split(d / "a", split)
         b, _ = dataset.load_split(d / "b", split)

@@ -11,6 +11,8 @@ from __future__ import annotations
 import random
 import re
 
+NUMBERS = tuple("one two three four five six seven eight nine ten twenty thirty".split())
+ORDINALS = ("first", "second", "third")
 # keyword -> gesture category (see motion.STROKES)
 KEYWORDS: dict[str, str] = {
     **dict.fromkeys(["there", "that", "those", "left", "right", "down"], "there"),
@@ -19,26 +21,7 @@ KEYWORDS: dict[str, str] = {
     **dict.fromkeys(["big", "huge", "large", "enormous", "wide", "long", "many", "all"], "big"),
     **dict.fromkeys(["small", "little", "tiny", "few", "short"], "small"),
     **dict.fromkeys(["welcome", "hello", "hi", "thanks", "thank"], "welcome"),
-    **dict.fromkeys(
-        [
-            "one",
-            "two",
-            "three",
-            "four",
-            "five",
-            "six",
-            "seven",
-            "eight",
-            "nine",
-            "ten",
-            "twenty",
-            "thirty",
-            "first",
-            "second",
-            "third",
-        ],
-        "number",
-    ),
+    **dict.fromkeys([*NUMBERS, *ORDINALS], "number"),
     **dict.fromkeys(["no", "not", "never", "nobody", "nothing"], "no"),
     **dict.fromkeys(["up", "high", "above", "top", "stairs"], "up"),
     "here": "here",
@@ -57,21 +40,8 @@ _SLOTS: dict[str, list[str]] = {
     "things": ["rooms", "chairs", "doors", "doctors", "floors", "windows", "minutes", "people"],
     "big": ["big", "huge", "large", "enormous", "wide", "long"],
     "small": ["small", "little", "tiny", "short"],
-    "num": [
-        "one",
-        "two",
-        "three",
-        "four",
-        "five",
-        "six",
-        "seven",
-        "eight",
-        "nine",
-        "ten",
-        "twenty",
-        "thirty",
-    ],
-    "ord": ["first", "second", "third"],
+    "num": list(NUMBERS),
+    "ord": list(ORDINALS),
     "dir": ["over there", "to the left", "to the right", "down that corridor", "up the stairs"],
     "verb": ["wait", "sit", "rest", "stay", "read", "relax"],
     "who": ["the nurse", "your doctor", "a volunteer", "my colleague", "the receptionist"],

@@ -1,10 +1,6 @@
-"""The loader of Yoon's TED gesture data set, on a tiny file in that layout (the sqlite mirror;
-the LMDB form too where lmdb is installed)."""
+"""The loader of Yoon's TED gesture data set, on a tiny LMDB file in that layout."""
 
 from __future__ import annotations
-
-import importlib.util
-import pickle
 
 import numpy as np
 import pytest
@@ -53,8 +49,8 @@ def tiny_videos() -> list[dict]:
     ]
 
 
-def test_reads_the_mirror(tmp_path):
-    ted.write_mirror(tmp_path, tiny_videos())
+def test_reads_the_layout(tmp_path):
+    ted.write_lmdb(tmp_path, tiny_videos())
     assert [v["vid"] for v in ted.read_videos(tmp_path)] == ["ted_a", "ted_b"]
     data = ted.load_ted(tmp_path)
     assert data["poses"].shape == (3, N_FRAMES, POSE_DIM)
@@ -72,22 +68,14 @@ def test_reads_the_mirror(tmp_path):
     assert data["words"][1, 1] == vocab["again"] and data["words"][2, 3] == vocab["hello"]
 
 
-def test_unknown_layout_and_missing_lmdb_are_named(tmp_path):
-    with pytest.raises(ted.TedError, match="neither data.mdb"):
+def test_unknown_layout_and_pyarrow_values_are_named(tmp_path):
+    with pytest.raises(ted.TedError, match="no data.mdb"):
         list(ted.read_videos(tmp_path))
-    if importlib.util.find_spec("lmdb") is None:
-        (tmp_path / "data.mdb").write_bytes(b"")
-        with pytest.raises(ted.TedError, match="lmdb is not installed"):
-            list(ted.read_videos(tmp_path))
-
-
-@pytest.mark.skipif(importlib.util.find_spec("lmdb") is None, reason="lmdb is not installed")
-def test_reads_lmdb(tmp_path):
     import lmdb
 
-    env = lmdb.open(str(tmp_path), map_size=1 << 26)
+    env = lmdb.open(str(tmp_path), map_size=1 << 20)
     with env.begin(write=True) as txn:
-        for i, v in enumerate(tiny_videos()):
-            txn.put(f"{i:010d}".encode(), pickle.dumps(v, protocol=4))
+        txn.put(b"0000000000", b"ARROW1 not a pickle")
     env.close()
-    assert len(ted.load_ted(tmp_path)["poses"]) == 3
+    with pytest.raises(ted.TedError, match="pyarrow is not installed"):
+        list(ted.read_videos(tmp_path))

@@ -6,11 +6,10 @@ whose values are pyarrow-serialised videos ``{"vid": str, "clips": [clip, ...]}`
 (``[word, start_s, end_s]`` in the video's time), ``start_time`` and ``end_time`` (s). Samples
 are 34 frames every ``stride`` (Yoon cut his training set every 10; 30 here, as for our data).
 
-Neither ``lmdb`` nor ``pyarrow`` is installed in this workspace, so the same layout is mirrored
-with what is: ``data.sqlite`` (table ``kv(key, value)``, keys as Yoon's ``'%010d'``, values
-pickled dicts of the same fields) beside or instead of ``data.mdb``. ``write_mirror`` writes one
-(the tests use it); ``read_videos`` reads either (the LMDB only where ``lmdb`` and a pyarrow
-that still has ``deserialize``, pyarrow < 12, are installed).
+``lmdb`` is installed here (``scripts/requirements.txt``); ``pyarrow`` is not (its
+``deserialize``, which Yoon's files need, is gone since pyarrow 12). So a value is read as a
+pickle when it is one and through pyarrow otherwise; ``write_lmdb`` writes a folder in the same
+layout with pickled values (the tests use it).
 """
 
 from __future__ import annotations
@@ -18,7 +17,6 @@ from __future__ import annotations
 import importlib.util
 import math
 import pickle
-import sqlite3
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
@@ -32,7 +30,7 @@ class TedError(RuntimeError):
 
 
 def _decode(value: bytes) -> dict:
-    if value[:1] == b"\x80":  # a pickle (the mirror)
+    if value[:1] == b"\x80":  # a pickle (write_lmdb)
         return pickle.loads(value)
     if importlib.util.find_spec("pyarrow") is None:
         raise TedError("a pyarrow-serialised value, and pyarrow is not installed")
@@ -42,40 +40,33 @@ def _decode(value: bytes) -> dict:
 
 
 def read_videos(path: str | Path) -> Iterator[dict]:
-    """Every video of a TED-layout folder, in key order."""
+    """Every video of a TED-layout folder (``data.mdb``), in key order."""
     p = Path(path)
-    if (p / "data.sqlite").exists():
-        con = sqlite3.connect(p / "data.sqlite")
-        try:
-            for (value,) in con.execute("SELECT value FROM kv ORDER BY key"):
-                yield _decode(value)
-        finally:
-            con.close()
-    elif (p / "data.mdb").exists():
-        if importlib.util.find_spec("lmdb") is None:
-            raise TedError(f"{p}/data.mdb is LMDB and lmdb is not installed (pip install lmdb)")
-        import lmdb
+    if not (p / "data.mdb").exists():
+        raise TedError(f"{p}: no data.mdb (Yoon's LMDB layout) there")
+    import lmdb
 
-        env = lmdb.open(str(p), readonly=True, lock=False)
+    env = lmdb.open(str(p), readonly=True, lock=False)
+    try:
         with env.begin(write=False) as txn:
             for _, value in txn.cursor():
                 yield _decode(bytes(value))
-    else:
-        raise TedError(f"{p}: neither data.mdb (LMDB) nor data.sqlite (mirror) is there")
+    finally:
+        env.close()
 
 
-def write_mirror(path: str | Path, videos: Sequence[dict]) -> None:
-    """Write videos in the mirrored layout (``data.sqlite``), keys ``'%010d'`` as Yoon's."""
-    p = Path(path)
-    p.mkdir(parents=True, exist_ok=True)
-    con = sqlite3.connect(p / "data.sqlite")
-    with con:
-        con.execute("CREATE TABLE IF NOT EXISTS kv (key TEXT PRIMARY KEY, value BLOB)")
-        con.executemany(
-            "INSERT OR REPLACE INTO kv VALUES (?, ?)",
-            [(f"{i:010d}", pickle.dumps(v, protocol=4)) for i, v in enumerate(videos)],
-        )
-    con.close()
+def write_lmdb(path: str | Path, videos: Sequence[dict]) -> None:
+    """Write videos in the TED layout (LMDB, keys ``'%010d'`` as Yoon's), values pickled."""
+    import lmdb
+
+    size = sum(len(pickle.dumps(v, protocol=4)) for v in videos)
+    env = lmdb.open(str(path), map_size=max(1 << 20, 2 * size + (1 << 16)))
+    try:
+        with env.begin(write=True) as txn:
+            for i, v in enumerate(videos):
+                txn.put(f"{i:010d}".encode(), pickle.dumps(v, protocol=4))
+    finally:
+        env.close()
 
 
 def clip_samples(clip: dict, vocab: dict[str, int], stride: int = STRIDE) -> Iterator[dict]:

@@ -1,0 +1,194 @@
+"""The co-speech action server's ROS adapter (``/behaviour/co_speech``).
+
+A goal is checked and planned by the ROS-free ``co_speech.service.CoSpeech`` (speech, generation,
+retargeting); the trajectory is then played by the gesture server, the same player and the same
+part claims as the iconic gestures: it is written as the motion ``co_speech_<n>`` under
+``/play_motion/motions`` (the gesture server reads motions per goal, validates them against the
+robot description and claims the arms, and the head when it moves head joints) and sent as a
+Gesture goal. The head's joints are left out while a role of ``head_yields_to`` (the LookAt
+server) claims the head on ``/robot/claims``: the head yields to the gaze owner. The speech starts
+``lead_s`` after the gesture goal is active, played by ``audio_command`` (a WAV player) or, where
+there is none, only timed (the goal lasts the WAV's duration). The goal ends when the speech and
+the gesture have both ended.
+"""
+
+from __future__ import annotations
+
+import os
+import shlex
+import shutil
+import subprocess
+import tempfile
+import threading
+import wave
+from dataclasses import dataclass
+
+import actionlib
+import numpy as np
+import rospy
+from actionlib_msgs.msg import GoalStatus
+from spring_common.ros_ownership import ClaimsListener
+
+from gesture_generation.co_speech.service import CoSpeech, CoSpeechError, Speech
+from gesture_generation.co_speech.skeleton import SAMPLE_RATE
+from spring_nvb_msgs.msg import (
+    CoSpeechAction,
+    CoSpeechFeedback,
+    CoSpeechResult,
+    GestureAction,
+    GestureGoal,
+    GestureResult,
+)
+
+
+@dataclass(frozen=True)
+class ServerConfig:
+    """The node's ROS names (config/co_speech.yaml)."""
+
+    action: str = "/behaviour/co_speech"
+    gesture_server: str = "/behaviour/gesture"
+    motions_param: str = "/play_motion/motions"
+    head_yields_to: tuple[str, ...] = ("look_at",)
+    audio_command: str = "auto"
+    rate_hz: float = 20.0
+    gesture_wait_s: float = 5.0
+
+    def __post_init__(self) -> None:
+        if not (0 < self.rate_hz <= 1000):
+            raise ValueError(f"co_speech rate_hz={self.rate_hz!r}: must be in (0, 1000]")
+
+    def player(self) -> list[str]:
+        """The audio command (``[]``: no audio device, the speech is only timed)."""
+        if self.audio_command == "auto":
+            if shutil.which("aplay") and os.path.exists("/dev/snd"):
+                return ["aplay", "-q"]
+            return []
+        return shlex.split(self.audio_command)
+
+
+def write_wav(path: str, audio: np.ndarray) -> None:
+    pcm = (np.clip(audio, -1, 1) * 32767).astype("<i2")
+    with wave.open(path, "wb") as w:
+        w.setnchannels(1)
+        w.setsampwidth(2)
+        w.setframerate(SAMPLE_RATE)
+        w.writeframes(pcm.tobytes())
+
+
+class CoSpeechServer:
+    """The action server; one goal at a time (a new goal preempts the running one)."""
+
+    def __init__(self, config: ServerConfig, core: CoSpeech, claims: ClaimsListener) -> None:
+        self.cfg = config
+        self.core = core
+        self.claims = claims
+        self.player = config.player()
+        self._count = 0
+        self._lock = threading.Lock()
+        self.gesture = actionlib.SimpleActionClient(config.gesture_server, GestureAction)
+        self.server = actionlib.SimpleActionServer(
+            config.action, CoSpeechAction, execute_cb=self._execute, auto_start=False
+        )
+
+    def start(self) -> None:
+        self.server.start()
+
+    def _end(self, status: int, message: str, t0: float, preempted: bool = False) -> None:
+        result = CoSpeechResult(status=status, message=message, duration=rospy.get_time() - t0)
+        if status == CoSpeechResult.SUCCEEDED:
+            self.server.set_succeeded(result, message)
+        elif preempted:
+            self.server.set_preempted(result, message)
+        else:
+            rospy.logwarn("co_speech: %s", message)
+            self.server.set_aborted(result, message)
+
+    def _execute(self, goal) -> None:
+        t0 = rospy.get_time()
+        try:
+            speech = self.core.plan(goal.text, goal.wav_path, int(goal.style), float(goal.timeout))
+        except CoSpeechError as err:
+            self._end(CoSpeechResult.INVALID_GOAL, str(err), t0)
+            return
+        except Exception as err:  # noqa: BLE001 -- the node lives on, the goal says why
+            self._end(CoSpeechResult.FAILED, f"internal error while planning: {err!r}", t0)
+            return
+        try:
+            self._play(goal, speech, t0)
+        except Exception as err:  # noqa: BLE001
+            self._end(CoSpeechResult.FAILED, f"internal error while playing: {err!r}", t0)
+
+    def _head_owner(self) -> str:
+        for claim in self.claims.claims():
+            if claim.role in self.cfg.head_yields_to and "head" in claim.parts:
+                return claim.role
+        return ""
+
+    def _play(self, goal, speech: Speech, t0: float) -> None:
+        if not self.gesture.wait_for_server(rospy.Duration(self.cfg.gesture_wait_s)):
+            self._end(CoSpeechResult.FAILED, f"no gesture server at {self.cfg.gesture_server}", t0)
+            return
+        traj = speech.trajectory
+        param = traj.to_param()
+        owner = self._head_owner()
+        note = ""
+        if owner:
+            keep = [i for i, j in enumerate(traj.joints) if not j.startswith("head_")]
+            param["joints"] = [traj.joints[i] for i in keep]
+            for p in param["points"]:
+                p["positions"] = [p["positions"][i] for i in keep]
+            note = f"; the head stayed with {owner}"
+        with self._lock:
+            self._count += 1
+            name = f"co_speech_{self._count}"
+        rospy.set_param(f"{self.cfg.motions_param}/{name}", param)
+        wav, proc = "", None
+        try:
+            self.gesture.send_goal(GestureGoal(name=name))
+            rate = rospy.Rate(self.cfg.rate_hz)
+            while self.gesture.get_state() == GoalStatus.PENDING and not rospy.is_shutdown():
+                rate.sleep()
+            start = rospy.get_time() + self.core.cfg.lead_s  # the speech starts after the lead
+            if self.player:
+                wav = goal.wav_path
+                if not wav:
+                    fd, wav = tempfile.mkstemp(suffix=".wav", prefix="co_speech_")
+                    os.close(fd)
+                    write_wav(wav, speech.audio)
+            while not rospy.is_shutdown():
+                now = rospy.get_time()
+                if self.player and proc is None and now >= start:
+                    proc = subprocess.Popen([*self.player, wav])
+                spoken = min(1.0, max(0.0, (now - start) / max(speech.duration_s, 1e-6)))
+                self.server.publish_feedback(CoSpeechFeedback(progress=spoken))
+                if self.server.is_preempt_requested():
+                    self.gesture.cancel_goal()
+                    self._end(CoSpeechResult.PREEMPTED, "preempted", t0, preempted=True)
+                    return
+                if goal.timeout > 0 and now - t0 > goal.timeout:
+                    self.gesture.cancel_goal()
+                    self._end(CoSpeechResult.TIMED_OUT, f"timeout {goal.timeout:.1f} s elapsed", t0)
+                    return
+                gesture_done = self.gesture.get_state() not in (
+                    GoalStatus.PENDING,
+                    GoalStatus.ACTIVE,
+                )
+                if gesture_done and spoken >= 1.0:
+                    break
+                rate.sleep()
+            result: GestureResult | None = self.gesture.get_result()
+            if result is None or result.error_code != GestureResult.SUCCEEDED:
+                why = result.message if result is not None else "no result"
+                self._end(CoSpeechResult.FAILED, f"the gesture server: {why}", t0)
+                return
+            self._end(
+                CoSpeechResult.SUCCEEDED,
+                f"said {speech.duration_s:.2f} s with {len(traj.times_s)} poses{note}",
+                t0,
+            )
+        finally:
+            if proc is not None and proc.poll() is None:
+                proc.terminate()
+            if wav and not goal.wav_path:
+                os.unlink(wav)
+            rospy.delete_param(f"{self.cfg.motions_param}/{name}")

@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""rostest client of /behaviour/co_speech (co_speech.test): a sentence moves the arms while the
+speech plays and the goal ends when the speech (and its short tail) ends; bad goals are
+INVALID_GOAL with their reason, and the server serves a goal after them."""
+
+import math
+import unittest
+
+import actionlib
+import numpy as np
+import rospy
+from actionlib_msgs.msg import GoalStatus
+from gesture_generation.ros_testing import ClaimsRecorder, Recorder, rosrun
+from spring_common.ros_node import init_node
+from spring_common.testing import wait_for
+
+from spring_nvb_msgs.msg import CoSpeechAction, CoSpeechGoal, CoSpeechResult
+
+ARM_JOINTS = [f"arm_{s}_{i}_joint" for s in ("right", "left") for i in range(1, 5)]
+SENTENCE = "Welcome! The lift is over there, and the desk is right here."
+
+
+class CoSpeechTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls) -> None:
+        init_node("co_speech_rostest")
+        cls.rec = Recorder()
+        cls.claims = ClaimsRecorder()
+        cls.client = actionlib.SimpleActionClient("/behaviour/co_speech", CoSpeechAction)
+        assert cls.client.wait_for_server(rospy.Duration(90.0)), "no /behaviour/co_speech"
+        wait_for(lambda: cls.rec.position("arm_right_1_joint") is not None, 20.0, "joint_states")
+
+    def run_goal(self, goal: CoSpeechGoal, timeout_s: float = 40.0):
+        progress: list[tuple[float, float]] = []
+        self.client.send_goal(
+            goal, feedback_cb=lambda f: progress.append((rospy.get_time(), f.progress))
+        )
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(timeout_s)), "no result")
+        return self.client.get_state(), self.client.get_result(), rospy.get_time(), progress
+
+    def test_1_a_sentence_moves_the_arms_while_it_is_spoken(self) -> None:
+        since = self.rec.mark()
+        state, result, ended, progress = self.run_goal(CoSpeechGoal(text=SENTENCE, style=0))
+        self.assertEqual(state, GoalStatus.SUCCEEDED, result.message)
+        self.assertEqual(result.status, CoSpeechResult.SUCCEEDED)
+        started = next(t for t, p in progress if p > 0.0)
+        spoken = next(t for t, p in progress if p >= 1.0)
+        self.assertGreater(spoken - started, 2.0, "the sentence lasts more than 2 s")
+        # ends when the speech ends: the motion's 0.5 s tail and the goal check, not more
+        self.assertLess(ended - spoken, 2.5, f"ended {ended - spoken:.2f} s after the speech")
+        states = self.rec.states_between(started, spoken)
+        q = np.array([[s[j] for j in ARM_JOINTS] for _, s in states])
+        moved = float(np.max(q.max(0) - q.min(0)))
+        self.assertGreater(moved, 0.05, f"the arms moved {moved:.3f} rad while speaking")
+        held = {p for _, m in self.claims.of("gesture", since) for p in m.parts}
+        self.assertTrue({"arm_left", "arm_right"} <= held, f"claimed {held}")
+
+    def test_2_bad_goals_are_rejected_and_the_server_lives_on(self) -> None:
+        cases = [
+            (CoSpeechGoal(text=""), "empty text"),
+            (CoSpeechGoal(text="Hello.", wav_path="/nonexistent/hello.wav"), "no such file"),
+            (CoSpeechGoal(text="Hello.", style=99), "unknown style 99"),
+            (CoSpeechGoal(text="Hello.", timeout=math.nan), "timeout nan"),
+        ]
+        for goal, reason in cases:
+            state, result, _, _ = self.run_goal(goal, 10.0)
+            self.assertEqual(state, GoalStatus.ABORTED, reason)
+            self.assertEqual(result.status, CoSpeechResult.INVALID_GOAL, result.message)
+            self.assertIn(reason, result.message)
+        state, result, _, _ = self.run_goal(CoSpeechGoal(text="Yes.", style=1))
+        self.assertEqual(state, GoalStatus.SUCCEEDED, result.message)
+
+
+if __name__ == "__main__":
+    rosrun("gesture_generation", "co_speech", CoSpeechTest)

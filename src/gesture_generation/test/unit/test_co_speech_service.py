@@ -1,0 +1,85 @@
+"""The co-speech action's core: goal checks, WAV reading, a plan from a small checkpoint."""
+
+from __future__ import annotations
+
+import wave
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from gesture_generation.co_speech import service
+from gesture_generation.co_speech.model import Generator, ModelConfig
+from gesture_generation.co_speech.skeleton import FPS, N_FRAMES, SAMPLE_RATE
+from gesture_generation.co_speech.training import TrainConfig, load_checkpoint, save_checkpoint
+from gesture_generation.motions import validate_motion
+from spring_common.robot_model import RobotModel
+
+URDF = Path(__file__).resolve().parents[3] / "spring_bringup" / "urdf" / "ari.urdf"
+
+
+def write_wav(path: Path, seconds: float, rate: int = 22_050, channels: int = 1) -> Path:
+    t = np.arange(int(seconds * rate)) / rate
+    x = (0.3 * np.sin(2 * np.pi * 220 * t) * 32767).astype("<i2")
+    with wave.open(str(path), "wb") as w:
+        w.setnchannels(channels)
+        w.setsampwidth(2)
+        w.setframerate(rate)
+        w.writeframes(np.repeat(x, channels).tobytes())
+    return path
+
+
+@pytest.fixture(scope="module")
+def core(tmp_path_factory) -> service.CoSpeech:
+    torch.manual_seed(0)
+    ck = tmp_path_factory.mktemp("ck") / "small.pt"
+    save_checkpoint(ck, Generator(ModelConfig(n_speakers=3, hidden=16, layers=1)), TrainConfig(), 0)
+    model = RobotModel.from_urdf(URDF.read_text())
+    return service.CoSpeech(
+        service.CoSpeechConfig(str(ck)), model, encoder=lambda s: np.ones((len(s), 384))
+    )
+
+
+@pytest.mark.parametrize(
+    ("text", "wav", "style", "timeout", "match"),
+    [
+        ("  ", "", 0, 0.0, "empty text"),
+        ("hello", "", 3, 0.0, r"unknown style 3: the model has styles 0..2"),
+        ("hello", "", 0, float("nan"), "timeout nan"),
+        ("hello", "", 0, -1.0, "timeout -1"),
+        ("hello", "/nonexistent/x.wav", 0, 0.0, "no such file"),
+    ],
+)
+def test_bad_goals_are_named(text, wav, style, timeout, match):
+    with pytest.raises(service.CoSpeechError, match=match):
+        service.check_goal(text, wav, style, timeout, n_styles=3)
+
+
+def test_read_wav_resamples_and_mixes(tmp_path):
+    x = service.read_wav(write_wav(tmp_path / "a.wav", 0.5, 22_050, 2))
+    assert x.dtype == np.float32 and len(x) == pytest.approx(0.5 * SAMPLE_RATE, abs=2)
+    (tmp_path / "bad.wav").write_bytes(b"RIFF nonsense")
+    with pytest.raises(service.CoSpeechError, match="not a readable WAV"):
+        service.read_wav(tmp_path / "bad.wav")
+
+
+def test_plan_from_a_wav(core, tmp_path):
+    model = RobotModel.from_urdf(URDF.read_text())
+    speech = core.plan("Welcome, the lift is there.", str(write_wav(tmp_path / "s.wav", 3.0)), 1)
+    assert speech.duration_s == pytest.approx(3.0, abs=1e-3)
+    traj = speech.trajectory
+    n = max(N_FRAMES, int(np.ceil((3.0 + core.cfg.tail_s) * FPS)))
+    assert traj.positions.shape == (n, 10)
+    assert traj.times_s[0] == pytest.approx(core.cfg.lead_s)
+    validate_motion(traj.to_motion("co_speech"), model)
+
+
+def test_missing_checkpoint_is_named(tmp_path):
+    with pytest.raises(ValueError, match="no such file"):
+        service.CoSpeech(service.CoSpeechConfig(str(tmp_path / "none.pt")), None)
+
+
+def test_the_shipped_checkpoint_loads():
+    gen, ck = load_checkpoint(service.DEFAULT_CHECKPOINT)
+    assert ck["model"]["n_speakers"] >= 1
+    assert service.DEFAULT_CHECKPOINT.stat().st_size < 5_000_000

@@ -11,13 +11,14 @@ elbow joint) and forearm (elbow joint to hand) point as the human's do:
 
     q_t = argmin_q |u(q) - u*_t|^2 + |f(q) - f*_t|^2 + w |q - q_{t-1}|^2,   lower <= q <= upper
 
-by the URDF's forward kinematics (``spring_common.robot_model``): the nearest of a grid over the
-joints' ranges (with the pull toward the previous frame, so that equivalent solutions do not
-alternate), then damped Gauss-Newton steps projected on the limits. The wrist roll is not
-moved. The head's pan and tilt come from the face direction (neck-to-nose minus
-nose-to-head-top). Then every joint is smoothed (a Gaussian over ``smooth_frames``), its speed
-capped at ``velocity_scale`` of the URDF's velocity limit (each step clamped, so the positions
-stay between the limits, which are intervals) and clipped to the position limits. Limits and
+by the URDF's forward kinematics (``spring_common.robot_model``): among the 32 nearest points of a
+grid over the joints' ranges, the one nearest the previous frame's joints by the cost above (so
+that equivalent solutions do not alternate), then damped Gauss-Newton steps projected on the
+limits. The wrist roll is not moved. The head's pan and tilt come from the face direction
+(neck-to-nose minus nose-to-head-top). Then every joint is smoothed (a Gaussian over
+``smooth_frames``), clipped to the position limits, and its speed capped at ``velocity_scale`` of
+the URDF's velocity limit (each step clamped: a step toward a point within an interval stays in
+it). Limits and
 kinematics come only from the robot description.
 
 Example::
@@ -41,6 +42,7 @@ from gesture_generation.motions import Motion
 from .skeleton import FPS, HEAD, L_FORE, L_UPPER, N_BONES, NECK, POSE_DIM, R_FORE, R_UPPER
 
 N_ARM_JOINTS = 4  # shoulder pitch, abduction, roll and elbow of ARI's arm chains
+CANDIDATES = 32  # grid points per frame among which the continuity term chooses
 
 
 @dataclass(frozen=True)
@@ -184,13 +186,22 @@ class Retargeter:
         """(T, 6) target upper-arm and forearm directions -> (T, 4) joints within the limits."""
         arm = self.arms[side]
         grid_q, grid_d = self._grids[side]
+        # the K best grid points of each frame at once, then the pull toward the previous frame
+        # chooses among them, frame by frame
+        k = min(CANDIDATES, len(grid_q))
+        cost = (
+            np.sum(targets**2, 1)[:, None]
+            - 2.0 * targets @ grid_d.T
+            + np.sum(grid_d**2, 1)[None, :]
+        )
+        best = np.argpartition(cost, k - 1, axis=1)[:, :k]
         q = np.empty((len(targets), N_ARM_JOINTS))
         prev = None
-        for t, target in enumerate(targets):
-            cost = np.sum((grid_d - target) ** 2, axis=1)
+        for t in range(len(targets)):
+            c = cost[t, best[t]]
             if prev is not None:
-                cost += self.cfg.continuity * np.sum((grid_q - prev) ** 2, axis=1)
-            q[t] = prev = grid_q[int(np.argmin(cost))]
+                c = c + self.cfg.continuity * np.sum((grid_q[best[t]] - prev) ** 2, axis=1)
+            q[t] = prev = grid_q[best[t, int(np.argmin(c))]]
         eps = 1e-4
         for _ in range(8):  # damped Gauss-Newton, all frames at once, projected on the limits
             u, f = arm.directions(q)

@@ -21,3 +21,6 @@ behaviours:
   wav_dir: /tmp/interaction_manager_speech   # where say writes its WAV files (default as here)
   voice: en                         # espeak-ng voice (default en)
   words_per_minute: 160             # espeak-ng speed, 80..450 (default 160)
+  co_speech_server: /behaviour/co_speech   # say's co-speech gestures ("" = none; default /behaviour/co_speech)
+  co_speech_style: 0                # speaker style id of those gestures (default 0)
+  co_speech_node: /co_speech_server # its node: its Gesture goals are the manager's own, no hold (default as here)

@@ -67,7 +67,14 @@ ACTION_KINDS: dict[str, ActionKind] = {
             "/behaviour/gesture",
             "name: a motion of the gesture library (wave, bow, nod, ...); target none|person|point",
         ),
-        _kind("say", "text", "to", "say", "text the robot says (topic + WAV); to: addressee id"),
+        _kind(
+            "say",
+            "text",
+            "to gestures",
+            "say",
+            "text the robot says (topic + WAV); to: addressee id; gestures: co-speech gestures "
+            "with it (default true, where /behaviour/co_speech runs)",
+        ),
         _kind("wait", "duration_s", "", "", "succeeds after duration_s seconds"),
         _kind(
             "start_plan",

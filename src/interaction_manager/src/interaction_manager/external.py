@@ -38,6 +38,9 @@ class ExternalGoals:
     active: dict[str, tuple[str, ...]] = field(default_factory=dict)  # server -> goal ids
     last_end_s: float = -math.inf
     _was_held: bool = False
+    # nodes acting for this one: their goals count as its own (the co-speech server, whose
+    # Gesture goals play the manager's ``say``)
+    delegates: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.hold_s) and self.hold_s >= 0):
@@ -45,8 +48,8 @@ class ExternalGoals:
                              "finite number >= 0 (s)")
 
     def is_own(self, goal_id: str) -> bool:
-        """Whether this node sent the goal (actionlib ids are "<node>-<n>-<stamp>")."""
-        return goal_id.startswith(self.own_node + "-")
+        """Whether this node, or a delegate, sent the goal (ids are "<node>-<n>-<stamp>")."""
+        return any(goal_id.startswith(n + "-") for n in (self.own_node, *self.delegates))
 
     def update(self, server: str, statuses: Iterable[tuple[str, int]], now_s: float) -> list[str]:
         """A server's status list: (goal id, GoalStatus code) pairs. Returns the ids of other

@@ -15,7 +15,13 @@ goal of the manager for the same server is not sent and ends the same way at onc
 
 ``say``: publishes ``spring_nvb_msgs/RobotSpeech`` (text, addressee, WAV path, duration) on
 ``speech_topic`` after synthesising the text with espeak-ng into ``wav_dir``; the action lasts
-the utterance's duration (the robot is speaking), then succeeds.
+the utterance's duration (the robot is speaking), then succeeds. With co-speech gestures (the
+default where ``co_speech_server`` runs; a plan asks for none with ``gestures: false``) the WAV
+goes to ``/behaviour/co_speech`` as its ``wav_path``: RobotSpeech is published when that server
+starts the speech (its first feedback with progress > 0, after the gesture's approach), and the
+action ends when the co-speech goal ends, so speech and gestures start and end together. A
+co-speech goal that fails before the speech starts falls back to the speech alone; one that ends
+early while speaking lets the speech run its time.
 """
 
 from __future__ import annotations
@@ -36,6 +42,8 @@ from interaction_manager.actions import ActionOutcome, ActionRequest
 from interaction_manager.behaviours import BehaviourError, goal_fields, outcome_of, synthesize
 from interaction_manager.external import ExternalGoals
 from spring_nvb_msgs.msg import (
+    CoSpeechAction,
+    CoSpeechGoal,
     GestureAction,
     GestureGoal,
     LookAtAction,
@@ -58,6 +66,13 @@ class BehaviourConfig:
     wav_dir: str = "/tmp/interaction_manager_speech"
     voice: str = "en"
     words_per_minute: int = 160
+    co_speech_server: str = "/behaviour/co_speech"
+    co_speech_style: int = 0
+    co_speech_node: str = "/co_speech_server"
+
+    def delegates(self) -> tuple[str, ...]:
+        """Nodes whose behaviour goals are the manager's own (the co-speech server's)."""
+        return (self.co_speech_node,) if self.co_speech_server and self.co_speech_node else ()
 
     def __post_init__(self) -> None:
         if not 80 <= self.words_per_minute <= 450:
@@ -106,6 +121,12 @@ class BehaviourController:
         self._capability = {ns: k for k, ns in servers.items()}
         self._goals: dict[str, tuple[str, Any, Callable[[ActionOutcome], None]]] = {}
         self._speech: dict[str, rospy.Timer] = {}
+        self._co_speech = (
+            actionlib.ActionClient(config.co_speech_server, CoSpeechAction)
+            if config.co_speech_server
+            else None
+        )
+        self._co_speech_goals: dict[str, Any] = {}
         self._speech_pub = rospy.Publisher(config.speech_topic, RobotSpeech, queue_size=10)
         self._stop_pub = (
             rospy.Publisher(config.stop_topic, Twist, queue_size=1) if config.stop_topic else None
@@ -191,6 +212,9 @@ class BehaviourController:
         with self._lock:
             entry = self._goals.pop(request_id, None)
             timer = self._speech.pop(request_id, None)
+            co_speech = self._co_speech_goals.pop(request_id, None)
+        if co_speech is not None:
+            co_speech.cancel()
         if timer is not None:
             timer.shutdown()
         if entry is not None:
@@ -214,7 +238,7 @@ class BehaviourController:
             done(ActionOutcome("failed", f"the {kind} server {self._servers[kind]} went away"))
 
     def shutdown(self) -> None:
-        for rid in list(self._goals) + list(self._speech):
+        for rid in list(self._goals) + list(self._speech) + list(self._co_speech_goals):
             self.cancel(rid)
 
     # -- internals ----------------------------------------------------------------------------
@@ -258,16 +282,70 @@ class BehaviourController:
             done(ActionOutcome("failed", str(err)))
             return
         msg = RobotSpeech(text=text, addressee=to, wav_path=str(path), duration=duration)
-        msg.header.stamp = rospy.Time.now()
-        self._speech_pub.publish(msg)
+        gestures = request.params.get("gestures", True) not in (False, "false", "False", 0)
+        if gestures and self._co_speech_ready():
+            self._say_with_gestures(request, done, msg)
+        else:
+            self._speak(request, done, msg, duration)
+
+    def _speak(self, request: ActionRequest, done: Callable[[ActionOutcome], None],
+               msg: RobotSpeech, remaining_s: float, note: str = "", publish: bool = True) -> None:
+        """The speech alone: RobotSpeech now (unless already), success after ``remaining_s``."""
+        if publish:
+            msg.header.stamp = rospy.Time.now()
+            self._speech_pub.publish(msg)
 
         def finished(_event: Any) -> None:
             with self._lock:
                 still = self._speech.pop(request.request_id, None)
             if still is not None:
-                done(ActionOutcome("succeeded", f"said {text!r} ({duration:.1f} s)"))
+                done(ActionOutcome("succeeded", f"said {msg.text!r} ({msg.duration:.1f} s){note}"))
 
         with self._lock:
             self._speech[request.request_id] = rospy.Timer(
-                rospy.Duration(max(duration, 0.01)), finished, oneshot=True
+                rospy.Duration(max(remaining_s, 0.01)), finished, oneshot=True
+            )
+
+    def _co_speech_ready(self) -> bool:
+        return self._co_speech is not None and bool(
+            self._co_speech.wait_for_server(rospy.Duration.from_sec(1e-6))
+        )
+
+    def _say_with_gestures(self, request: ActionRequest, done: Callable[[ActionOutcome], None],
+                           msg: RobotSpeech) -> None:
+        """The WAV to /behaviour/co_speech; RobotSpeech when it starts the speech."""
+        rid = request.request_id
+        started: list[float] = []
+
+        def feedback(_gh: Any, fb: Any) -> None:
+            if fb.progress > 0.0 and not started:
+                started.append(rospy.get_time())
+                msg.header.stamp = rospy.Time.now()
+                self._speech_pub.publish(msg)
+
+        def transition(gh: actionlib.ClientGoalHandle) -> None:
+            if gh.get_comm_state() != actionlib.CommState.DONE:
+                return
+            with self._lock:
+                ours = self._co_speech_goals.pop(rid, None)
+            if ours is None:  # cancelled by the manager
+                return
+            status, result = gh.get_goal_status(), gh.get_result()
+            if status == GoalStatus.SUCCEEDED:
+                done(ActionOutcome("succeeded", f"said {msg.text!r} ({msg.duration:.1f} s) "
+                                                "with co-speech gestures"))
+                return
+            why = (result.message if result is not None else "") or gh.get_goal_status_text()
+            rospy.logwarn("interaction_manager: co-speech gestures of %r ended: %s", msg.text, why)
+            if started:  # the speech goes on to its end without the gestures
+                left = msg.duration - (rospy.get_time() - started[0])
+                self._speak(request, done, msg, left, f"; gestures ended early: {why}", False)
+            else:
+                self._speak(request, done, msg, msg.duration, f"; without gestures: {why}")
+
+        goal = CoSpeechGoal(text=msg.text, wav_path=msg.wav_path,
+                            style=self.config.co_speech_style, timeout=msg.duration + 30.0)
+        with self._lock:
+            self._co_speech_goals[rid] = self._co_speech.send_goal(
+                goal, transition_cb=transition, feedback_cb=feedback
             )

@@ -190,7 +190,11 @@ class ManagerNode:
                 )
         self.places = self._places(config.world_file)
         self.behaviours = BehaviourController(
-            behaviours_config, self.places, ExternalGoals(rospy.get_name(), config.external_hold_s)
+            behaviours_config, self.places, ExternalGoals(
+                rospy.get_name(),
+                config.external_hold_s,
+                delegates=behaviours_config.delegates(),
+            )
         )
         self._autonomy: dict[str, Any] = {}
         self.manager = PlanManager(self.library, self.behaviours)

@@ -32,6 +32,16 @@ def test_a_name_that_only_starts_like_the_managers_is_another_client():
     assert hold.held(1.0)
 
 
+def test_a_delegates_goals_are_the_managers_own():
+    """The co-speech server's Gesture goals play the manager's say: no hold."""
+    hold = ExternalGoals("/interaction_manager", delegates=("/co_speech_server",))
+    hold.update("/behaviour/gesture", [("/co_speech_server-1-1.0", ACTIVE)], 1.0)
+    hold.update("/behaviour/gesture", [], 2.0)
+    assert not hold.held(1.0) and not hold.held(2.0)
+    hold.update("/behaviour/gesture", [("/co_speech_server_x-1-3.0", ACTIVE)], 3.0)
+    assert hold.held(3.0)
+
+
 def test_the_end_of_a_hold_is_reported_once():
     hold = ExternalGoals("/im", hold_s=5.0)
     assert not hold.hold_ended(0.0)

@@ -26,6 +26,12 @@ from spring_nvb_msgs.msg import PartClaim
 CONTROLLERS = ("arm_left_controller", "arm_right_controller", "head_controller")
 
 
+# shoulders and elbows of both arms: what co-speech gestures move (co_speech.retarget)
+ARM_JOINTS = tuple(f"arm_{s}_{i}_joint" for s in ("right", "left") for i in range(1, 5))
+# a sentence of the co-speech rostests (about 3.5 s spoken by espeak-ng)
+CO_SPEECH_SENTENCE = "Welcome! The lift is over there, and the desk is right here."
+
+
 @dataclass
 class Command:
     received_s: float
@@ -73,6 +79,14 @@ class Recorder:
     def states_between(self, t0_s: float, t1_s: float) -> list[tuple[float, dict[str, float]]]:
         with self._lock:
             return [s for s in self.states if t0_s <= s[0] <= t1_s]
+
+    def joint_range(self, joints: Sequence[str], t0_s: float, t1_s: float) -> float:
+        """The largest (max - min) position of ``joints`` between two times (rad; 0 if none)."""
+        states = self.states_between(t0_s, t1_s)
+        if not states:
+            return 0.0
+        q = np.array([[s[j] for j in joints] for _, s in states])
+        return float(np.max(q.max(0) - q.min(0)))
 
     def worst_tracking_error(self, since_s: float, until_s: float) -> tuple[float, str]:
         """Largest |joint state - commanded reference| over the commands since ``since_s``.

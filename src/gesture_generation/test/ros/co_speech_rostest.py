@@ -7,17 +7,14 @@ import math
 import unittest
 
 import actionlib
-import numpy as np
 import rospy
 from actionlib_msgs.msg import GoalStatus
-from gesture_generation.ros_testing import ClaimsRecorder, Recorder, rosrun
+from gesture_generation.ros_testing import ARM_JOINTS, ClaimsRecorder, Recorder, rosrun
+from gesture_generation.ros_testing import CO_SPEECH_SENTENCE as SENTENCE
 from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 
 from spring_nvb_msgs.msg import CoSpeechAction, CoSpeechGoal, CoSpeechResult
-
-ARM_JOINTS = [f"arm_{s}_{i}_joint" for s in ("right", "left") for i in range(1, 5)]
-SENTENCE = "Welcome! The lift is over there, and the desk is right here."
 
 
 class CoSpeechTest(unittest.TestCase):
@@ -48,9 +45,7 @@ class CoSpeechTest(unittest.TestCase):
         self.assertGreater(spoken - started, 2.0, "the sentence lasts more than 2 s")
         # ends when the speech ends: the motion's 0.5 s tail and the goal check, not more
         self.assertLess(ended - spoken, 2.5, f"ended {ended - spoken:.2f} s after the speech")
-        states = self.rec.states_between(started, spoken)
-        q = np.array([[s[j] for j in ARM_JOINTS] for _, s in states])
-        moved = float(np.max(q.max(0) - q.min(0)))
+        moved = self.rec.joint_range(ARM_JOINTS, started, spoken)
         self.assertGreater(moved, 0.05, f"the arms moved {moved:.3f} rad while speaking")
         held = {p for _, m in self.claims.of("gesture", since) for p in m.parts}
         self.assertTrue({"arm_left", "arm_right"} <= held, f"claimed {held}")

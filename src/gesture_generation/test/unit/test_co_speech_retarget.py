@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 import torch
@@ -24,13 +22,6 @@ from gesture_generation.co_speech.skeleton import (
 )
 from gesture_generation.motions import validate_motion
 from spring_common.robot_model import RobotModel
-
-URDF = Path(__file__).resolve().parents[3] / "spring_bringup" / "urdf" / "ari.urdf"
-
-
-@pytest.fixture(scope="module")
-def model() -> RobotModel:
-    return RobotModel.from_urdf(URDF.read_text())
 
 
 @pytest.fixture(scope="module")

@@ -13,9 +13,6 @@ from gesture_generation.co_speech.model import Generator, ModelConfig
 from gesture_generation.co_speech.skeleton import FPS, N_FRAMES, SAMPLE_RATE
 from gesture_generation.co_speech.training import TrainConfig, load_checkpoint, save_checkpoint
 from gesture_generation.motions import validate_motion
-from spring_common.robot_model import RobotModel
-
-URDF = Path(__file__).resolve().parents[3] / "spring_bringup" / "urdf" / "ari.urdf"
 
 
 def write_wav(path: Path, seconds: float, rate: int = 22_050, channels: int = 1) -> Path:
@@ -30,11 +27,10 @@ def write_wav(path: Path, seconds: float, rate: int = 22_050, channels: int = 1)
 
 
 @pytest.fixture(scope="module")
-def core(tmp_path_factory) -> service.CoSpeech:
+def core(tmp_path_factory, model) -> service.CoSpeech:
     torch.manual_seed(0)
     ck = tmp_path_factory.mktemp("ck") / "small.pt"
     save_checkpoint(ck, Generator(ModelConfig(n_speakers=3, hidden=16, layers=1)), TrainConfig(), 0)
-    model = RobotModel.from_urdf(URDF.read_text())
     return service.CoSpeech(
         service.CoSpeechConfig(str(ck)), model, encoder=lambda s: np.ones((len(s), 384))
     )
@@ -63,8 +59,7 @@ def test_read_wav_resamples_and_mixes(tmp_path):
         service.read_wav(tmp_path / "bad.wav")
 
 
-def test_plan_from_a_wav(core, tmp_path):
-    model = RobotModel.from_urdf(URDF.read_text())
+def test_plan_from_a_wav(core, model, tmp_path):
     speech = core.plan("Welcome, the lift is there.", str(write_wav(tmp_path / "s.wav", 3.0)), 1)
     assert speech.duration_s == pytest.approx(3.0, abs=1e-3)
     traj = speech.trajectory

@@ -5,17 +5,14 @@ and ends when it ends; `gestures: false` says it with the arms still."""
 import unittest
 
 import actionlib
-import numpy as np
 import rospy
-from gesture_generation.ros_testing import Recorder, rosrun
+from gesture_generation.ros_testing import ARM_JOINTS, Recorder, rosrun
+from gesture_generation.ros_testing import CO_SPEECH_SENTENCE as SENTENCE
 from interaction_manager.ros_testing import ManagerClient
 from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 
 from spring_nvb_msgs.msg import CoSpeechAction, InteractionState
-
-ARM_JOINTS = [f"arm_{s}_{i}_joint" for s in ("right", "left") for i in range(1, 5)]
-SENTENCE = "Welcome! The lift is over there, and the desk is right here."
 
 
 class SayGesturesTest(unittest.TestCase):
@@ -42,10 +39,6 @@ class SayGesturesTest(unittest.TestCase):
         status = self.manager.wait_ended("say_it", 40.0)
         return said, heard, rospy.get_time(), status
 
-    def arm_range(self, t0: float, t1: float) -> float:
-        q = np.array([[s[j] for j in ARM_JOINTS] for _, s in self.rec.states_between(t0, t1)])
-        return float(np.max(q.max(0) - q.min(0)))
-
     def test_1_say_moves_the_arms_while_the_speech_plays(self) -> None:
         said, heard, ended, status = self.say(SENTENCE, True)
         self.assertEqual(status.state, "succeeded", status.explanation)
@@ -54,7 +47,7 @@ class SayGesturesTest(unittest.TestCase):
         lag = ended - (heard + said.duration)
         self.assertGreater(lag, -0.3, "ended before the speech did")
         self.assertLess(lag, 3.0, f"ended {lag:.2f} s after the speech")
-        moved = self.arm_range(heard, heard + said.duration)
+        moved = self.rec.joint_range(ARM_JOINTS, heard, heard + said.duration)
         self.assertGreater(moved, 0.05, f"the arms moved {moved:.3f} rad while speaking")
         # the co-speech server's Gesture goal is the manager's own: no hold of other clients
         held = [s for s in self.summaries if s.startswith("held")]
@@ -64,7 +57,7 @@ class SayGesturesTest(unittest.TestCase):
         said, heard, ended, status = self.say("Thank you, goodbye.", False)
         self.assertEqual(status.state, "succeeded", status.explanation)
         self.assertLess(abs(ended - (heard + said.duration)), 1.5)
-        self.assertLess(self.arm_range(heard, ended), 0.02)
+        self.assertLess(self.rec.joint_range(ARM_JOINTS, heard, ended), 0.02)
 
 
 if __name__ == "__main__":

@@ -29,7 +29,8 @@ import rospy
 from actionlib_msgs.msg import GoalStatus
 from spring_common.ros_ownership import ClaimsListener
 
-from gesture_generation.co_speech.service import CoSpeech, CoSpeechError, Speech
+from gesture_generation.co_speech.retarget import RetargetConfig
+from gesture_generation.co_speech.service import CoSpeech, CoSpeechConfig, CoSpeechError, Speech
 from gesture_generation.co_speech.skeleton import SAMPLE_RATE
 from spring_nvb_msgs.msg import (
     CoSpeechAction,
@@ -64,6 +65,35 @@ class ServerConfig:
                 return ["aplay", "-q"]
             return []
         return shlex.split(self.audio_command)
+
+
+def configs_from_params(
+    params: dict,
+) -> tuple[CoSpeechConfig, RetargetConfig, ServerConfig, int]:
+    """The node's private parameters (config/co_speech.yaml) as validated configs, and its torch
+    threads; an unknown parameter is a ValueError naming it and the known ones."""
+    params = dict(params)
+    threads = int(params.pop("torch_threads", 1))
+    retarget = dict(params.pop("retarget", {}) or {})
+    known = {**CoSpeechConfig.__dataclass_fields__, **ServerConfig.__dataclass_fields__}
+    unknown = sorted(set(params) - set(known))
+    bad_retarget = sorted(set(retarget) - set(RetargetConfig.__dataclass_fields__))
+    if unknown or bad_retarget:
+        names = unknown + [f"retarget/{k}" for k in bad_retarget]
+        sub = sorted(RetargetConfig.__dataclass_fields__)
+        raise ValueError(
+            f"co_speech_server: unknown parameter(s) {names}; known: {sorted(known)}, "
+            f"torch_threads, retarget/{sub}"
+        )
+    core = {k: v for k, v in params.items() if k in CoSpeechConfig.__dataclass_fields__}
+    if not core.get("checkpoint"):
+        core.pop("checkpoint", None)  # "" = the shipped one
+    server = {
+        k: tuple(v) if isinstance(v, list) else v
+        for k, v in params.items()
+        if k in ServerConfig.__dataclass_fields__
+    }
+    return CoSpeechConfig(**core), RetargetConfig(**retarget), ServerConfig(**server), threads
 
 
 def write_wav(path: str, audio: np.ndarray) -> None:

@@ -177,7 +177,18 @@ class CoSpeechServer:
             self.gesture.send_goal(GestureGoal(name=name))
             rate = rospy.Rate(self.cfg.rate_hz)
             while self.gesture.get_state() == GoalStatus.PENDING and not rospy.is_shutdown():
+                if self.server.is_preempt_requested():
+                    self.gesture.cancel_goal()
+                    self._end(CoSpeechResult.PREEMPTED, "preempted", t0, preempted=True)
+                    return
                 rate.sleep()
+            if self.gesture.get_state() != GoalStatus.ACTIVE:  # refused: no speech either
+                result = self.gesture.get_result()
+                why = result.message if result is not None else self.gesture.get_goal_status_text()
+                self._end(
+                    CoSpeechResult.FAILED, f"the gesture server refused the motion: {why}", t0
+                )
+                return
             start = rospy.get_time() + self.core.cfg.lead_s  # the speech starts after the lead
             if self.player:
                 wav = goal.wav_path

@@ -9,7 +9,7 @@ import unittest
 import actionlib
 import rospy
 from actionlib_msgs.msg import GoalStatus
-from gesture_generation.ros_testing import ARM_JOINTS, ClaimsRecorder, Recorder, rosrun
+from gesture_generation.ros_testing import ARM_JOINTS, ClaimsRecorder, Recorder, StandIn, rosrun
 from gesture_generation.ros_testing import CO_SPEECH_SENTENCE as SENTENCE
 from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
@@ -48,7 +48,7 @@ class CoSpeechTest(unittest.TestCase):
         moved = self.rec.joint_range(ARM_JOINTS, started, spoken)
         self.assertGreater(moved, 0.05, f"the arms moved {moved:.3f} rad while speaking")
         held = {p for _, m in self.claims.of("gesture", since) for p in m.parts}
-        self.assertTrue({"arm_left", "arm_right"} <= held, f"claimed {held}")
+        self.assertTrue({"arm_left", "arm_right", "head"} <= held, f"claimed {held}")
 
     def test_2_bad_goals_are_rejected_and_the_server_lives_on(self) -> None:
         cases = [
@@ -64,6 +64,20 @@ class CoSpeechTest(unittest.TestCase):
             self.assertIn(reason, result.message)
         state, result, _, _ = self.run_goal(CoSpeechGoal(text="Yes.", style=1))
         self.assertEqual(state, GoalStatus.SUCCEEDED, result.message)
+
+    def test_3_the_head_yields_to_a_look_at_goal(self) -> None:
+        look_at = StandIn("look_at")
+        self.addCleanup(look_at.close)
+        wait_for(lambda: look_at.connections() >= 2, 10.0, "/robot/claims subscribers")
+        since = look_at.claim(["head"])
+        wait_for(lambda: self.claims.first_holding("look_at", "head", since), 5.0, "stand-in")
+        state, result, _, _ = self.run_goal(CoSpeechGoal(text="Over there, on your left.", style=2))
+        self.assertEqual(state, GoalStatus.SUCCEEDED, result.message)
+        self.assertIn("the head stayed with look_at", result.message)
+        held = {p for _, m in self.claims.of("gesture", since) for p in m.parts}
+        self.assertNotIn("head", held)
+        heads = [c for c in self.rec.commands_since(since) if "head_1_joint" in c.msg.joint_names]
+        self.assertFalse(heads, "a head command while look_at held the head")
 
 
 if __name__ == "__main__":

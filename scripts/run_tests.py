@@ -2,7 +2,8 @@
 """Runs every test of the workspace and prints one closing line `N passed, N failed`.
 
 Three kinds, in this order:
-  1. pytest over the ROS-free cores, one run per package (src/<pkg>/test/unit);
+  1. pytest over the ROS-free cores, one run per package (src/<pkg>/test/unit), and over the
+     tests of the workspace's own scripts (scripts/test: install.sh's torch choice);
   2. rostest for every src/<pkg>/test/ros/*.test (each starts its own master on a free port);
   3. pytest over the full-stack tests in tests/ (their conftest starts a roscore and launch files).
 Results (JUnit XML) go to test_results/. Exit status 0 only when everything passed.
@@ -140,6 +141,8 @@ def main() -> int:
         run_pytest(unit, RESULTS / f"pytest-unit-{package.name}.xml", tally, f"unit:{package.name}")
     if not unit_files and not args.filters:
         tally.fail("unit: no test file found under src/*/test/unit")
+    scripts = selected(sorted((ROOT / "scripts" / "test").glob("test_*.py")), args.filters)
+    run_pytest(scripts, RESULTS / "pytest-unit-scripts.xml", tally, "unit:scripts")
     for test_file in selected(sorted(ROOT.glob("src/*/test/ros/*.test")), args.filters):
         run_rostest(test_file, tally)
     stack = selected(sorted(ROOT.glob("tests/test_*.py")), args.filters)

@@ -1,17 +1,32 @@
-# The SPRING NVB workspace on Debian 12, built by the same script as `./spring setup`.
+# The SPRING NVB workspace on Debian 12, set up by the same scripts/install.sh as `./spring setup`.
+#   ./spring container build | demo | test      (docker, else podman: see the README's Container section)
 #   docker build -f docker/Dockerfile -t spring-nvb .
-#   docker run --rm -it spring-nvb                      # full stack (roslaunch) on the fake ARI
-#   docker run --rm spring-nvb ./spring test            # every test
-FROM debian:12
+#   docker run --rm -it --network host spring-nvb                   # the full stack (roslaunch)
+#   docker run --rm --network host spring-nvb ./spring demo         # the demo scenario
+#   docker run --rm --network host spring-nvb ./spring test         # every test
+# The stack's CMD takes WORLD, AUTONOMOUS and CONTROLLER from the environment (docker run -e ...).
+# torch is its CPU build; --build-arg SPRING_TORCH=cuda takes the CUDA one (several GB more).
+# A torch CPU wheel in docker/wheels/ (./spring container build links the local one there) is
+# installed instead of a download; it reaches install.sh through a bind mount, never a layer.
+
+# The sources, less docker/wheels: the image copies them from here, so no wheel lands in a layer.
+FROM debian:12-slim AS sources
+COPY . /spring
+RUN rm -rf /spring/docker/wheels
+
+FROM debian:12-slim
+ARG SPRING_TORCH=cpu
 ENV DEBIAN_FRONTEND=noninteractive LANG=C.UTF-8
-RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-certificates git \
-    && rm -rf /var/lib/apt/lists/*
 WORKDIR /spring
-# Install first (cached layer), then the sources.
+# Install first (a layer that only scripts/ invalidates), then the sources. Nothing is left
+# behind that only the install needed: no pip cache, no apt lists or archives.
 COPY scripts/ scripts/
-RUN bash scripts/install.sh
-COPY . .
-RUN ./spring build
-ENV ROS_HOME=/spring/.ros ROS_IP=127.0.0.1
+RUN --mount=type=bind,source=docker/wheels,target=/wheels \
+    PIP_NO_CACHE_DIR=1 PIP_FIND_LINKS=/wheels SPRING_TORCH=$SPRING_TORCH bash scripts/install.sh \
+    && apt-get clean && rm -rf /var/lib/apt/lists/* /var/cache/apt/* /root/.cache /tmp/*
+COPY --from=sources /spring/ /spring/
+RUN ./spring build && rm -rf /root/.cache /tmp/*
+# SPRING_TORCH stays set: ./spring runs install.sh at every start, whose stamp names the build.
+ENV ROS_HOME=/spring/.ros ROS_IP=127.0.0.1 SPRING_TORCH=$SPRING_TORCH
 EXPOSE 8090
-CMD ["./spring", "launch", "waiting_room"]
+CMD ["sh", "-c", "exec ./spring launch \"${WORLD:-waiting_room}\" autonomous:=\"${AUTONOMOUS:-true}\" controller:=\"${CONTROLLER:-mpc}\""]

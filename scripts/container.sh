@@ -1,0 +1,135 @@
+#!/usr/bin/env bash
+# ./spring container build|demo|test [ARGS]: the workspace's Debian image (docker/Dockerfile),
+# built and run by the container engine this machine has, which it names:
+#   docker         where docker's engine answers (`docker info`);
+#   podman         else, where podman can start a container;
+#   podman-chroot  else, where podman is installed but cannot start containers (no user
+#                  namespaces, no cgroups: a sandbox): it builds with --isolation=chroot, and the
+#                  demo and the tests run in a chroot into the built image's file system.
+# build   builds the image (SPRING_IMAGE, default spring-nvb; SPRING_TORCH=cuda: torch's CUDA
+#         build) and prints the time it took and the image's size;
+# demo    runs `./spring demo [WORLD]` in it; test runs `./spring test [FILTER]` in it (host network).
+# SPRING_CONTAINER_ENGINE=docker|podman|podman-chroot chooses instead.
+set -eo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+image="${SPRING_IMAGE:-spring-nvb}"
+torch_build="${SPRING_TORCH:-cpu}"
+base="docker.io/library/debian:12-slim"  # the Dockerfile's FROM
+
+say() { echo "[container] $*"; }
+
+podman_runs() {  # podman can start a container of image $1 here
+  podman run --rm --network host "$1" true >/dev/null 2>&1
+}
+
+engine() {  # docker, podman or podman-chroot; $1 the image a run would start
+  if [ -n "$SPRING_CONTAINER_ENGINE" ]; then
+    case "$SPRING_CONTAINER_ENGINE" in
+      docker|podman|podman-chroot) echo "$SPRING_CONTAINER_ENGINE"; return ;;
+      *) say "SPRING_CONTAINER_ENGINE=$SPRING_CONTAINER_ENGINE: docker, podman or podman-chroot" >&2
+         return 2 ;;
+    esac
+  fi
+  if command -v docker >/dev/null && docker info >/dev/null 2>&1; then echo docker; return; fi
+  if command -v podman >/dev/null; then
+    if podman_runs "$1"; then echo podman; else echo podman-chroot; fi
+    return
+  fi
+  if command -v docker >/dev/null; then
+    say "docker is only a client here (no engine answers 'docker info'), and podman is not" \
+      "installed (Debian: apt-get install podman)" >&2
+  else
+    say "no container engine: neither docker nor podman (Debian: apt-get install podman)" >&2
+  fi
+  return 1
+}
+
+link_cpu_wheel() {  # the local torch CPU wheel that pip finds (find-links), into docker/wheels/
+  [ "$torch_build" = cpu ] || return 0
+  local version dirs=() dir wheel py
+  version=$(sed -n 's/^torch==\([^ ;#]*\).*/\1/p' "$root/scripts/requirements.txt")
+  read -ra dirs <<< "$PIP_FIND_LINKS"
+  for py in "${SPRING_VENV:-$root/.venv}/bin/python3" python3; do
+    if "$py" -m pip --version >/dev/null 2>&1; then
+      mapfile -t -O "${#dirs[@]}" dirs < <("$py" -m pip config list 2>/dev/null |
+        sed -n "s/^[^=]*find-links='\(.*\)'$/\1/p" | tr ' ' '\n')
+      break
+    fi
+  done
+  for dir in "${dirs[@]}"; do
+    dir="${dir#file://}"
+    for wheel in "$dir"/torch-"$version"+cpu-*.whl; do
+      [ -f "$wheel" ] || continue
+      [ -f "$root/docker/wheels/${wheel##*/}" ] ||
+        ln -f "$wheel" "$root/docker/wheels/" 2>/dev/null || cp -f "$wheel" "$root/docker/wheels/"
+      say "torch CPU wheel for the build: ${wheel##*/} (from $dir)"
+      return 0
+    done
+  done
+}
+
+build() {
+  local how=$1 started took size
+  link_cpu_wheel
+  local args=(-f "$root/docker/Dockerfile" --build-arg "SPRING_TORCH=$torch_build" -t "$image")
+  started=$(date +%s)
+  case "$how" in
+    docker) say "building $image with docker"
+            docker build "${args[@]}" "$root" ;;
+    podman) say "building $image with podman"
+            podman build --network host "${args[@]}" "$root" ;;
+    podman-chroot)
+            say "podman cannot start containers here: building $image with --isolation=chroot"
+            podman build --isolation=chroot "${args[@]}" "$root" ;;
+  esac
+  took=$(( $(date +%s) - started ))
+  size=$("${how%-chroot}" image inspect --format '{{.Size}}' "$image")
+  say "built $image with $how in ${took} s ($((took / 60)) min $((took % 60)) s):" \
+    "$(numfmt --to=si --suffix=B "$size") ($size bytes), torch $torch_build"
+}
+
+in_chroot() {  # runs "$@" in /spring of a chroot into a fresh container's file system
+  local ctr mnt
+  ctr=$(podman create "$image" true)
+  # shellcheck disable=SC2064
+  trap "podman umount '$ctr' >/dev/null 2>&1; podman rm -f '$ctr' >/dev/null 2>&1" EXIT
+  mnt=$(podman mount "$ctr")
+  say "podman cannot start containers here: running in a chroot into $image ($mnt), host network"
+  local env=()
+  mapfile -t env < <(podman image inspect --format '{{range .Config.Env}}{{println .}}{{end}}' \
+    "$image" | sed '/^$/d')
+  # a mount namespace of its own: /proc, /dev and /sys go when it ends, nothing leaks to the host
+  unshare --mount --propagation private -- bash -c '
+    mnt=$1; shift
+    mount -t proc proc "$mnt/proc"
+    mount --rbind /dev "$mnt/dev" && mount -t tmpfs -o mode=1777 shm "$mnt/dev/shm"
+    mount --rbind /sys "$mnt/sys"
+    for f in /etc/hosts /etc/resolv.conf; do touch "$mnt$f" && mount --bind "$f" "$mnt$f"; done
+    exec chroot "$mnt" /usr/bin/env "$@"
+  ' _ "$mnt" -i HOME=/root "${env[@]}" sh -c 'cd /spring && exec "$@"' _ "$@"
+}
+
+run_in() {  # runs "$@" in the image with engine $1
+  local how=$1; shift
+  local tty=()
+  [ -t 0 ] && [ -t 1 ] && tty=(-it)
+  case "$how" in
+    docker|podman) say "running '$*' in $image with $how (host network)"
+                   "$how" run --rm --network host "${tty[@]}" "$image" "$@" ;;
+    podman-chroot) in_chroot "$@" ;;
+  esac
+}
+
+cmd="${1:-}"; shift || true
+case "$cmd" in
+  build)
+    how=$(engine "$base") || exit $?
+    build "$how" ;;
+  demo|test)
+    how=$(engine "$image") || exit $?
+    "${how%-chroot}" image inspect "$image" >/dev/null 2>&1 ||
+      { say "no image $image: ./spring container build first"; exit 1; }
+    run_in "$how" ./spring "$cmd" "$@" ;;
+  *)
+    echo "usage: ./spring container build|demo [WORLD]|test [FILTER]"; exit 2 ;;
+esac

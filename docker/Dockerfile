@@ -9,12 +9,15 @@
 # A torch CPU wheel in docker/wheels/ (./spring container build links the local one there) is
 # installed instead of a download; it reaches install.sh through a bind mount, never a layer.
 
+# BASE: Debian 12; ./spring container build makes one with debootstrap where no registry answers.
+ARG BASE=docker.io/library/debian:12-slim
+
 # The sources, less docker/wheels: the image copies them from here, so no wheel lands in a layer.
-FROM debian:12-slim AS sources
+FROM ${BASE} AS sources
 COPY . /spring
 RUN rm -rf /spring/docker/wheels
 
-FROM debian:12-slim
+FROM ${BASE}
 ARG SPRING_TORCH=cpu
 ENV DEBIAN_FRONTEND=noninteractive LANG=C.UTF-8
 WORKDIR /spring

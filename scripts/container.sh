@@ -9,12 +9,13 @@
 # build   builds the image (SPRING_IMAGE, default spring-nvb; SPRING_TORCH=cuda: torch's CUDA
 #         build) and prints the time it took and the image's size;
 # demo    runs `./spring demo [WORLD]` in it; test runs `./spring test [FILTER]` in it (host network).
-# SPRING_CONTAINER_ENGINE=docker|podman|podman-chroot chooses instead.
+# SPRING_CONTAINER_ENGINE=docker|podman|podman-chroot chooses instead. Where no registry gives
+# debian:12-slim (a closed network), build makes a Debian 12 base with debootstrap and imports it.
 set -eo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 image="${SPRING_IMAGE:-spring-nvb}"
 torch_build="${SPRING_TORCH:-cpu}"
-base="docker.io/library/debian:12-slim"  # the Dockerfile's FROM
+base="docker.io/library/debian:12-slim"  # the Dockerfile's BASE
 
 say() { echo "[container] $*"; }
 
@@ -22,19 +23,16 @@ podman_runs() {  # podman can start a container of image $1 here
   podman run --rm --network host "$1" true >/dev/null 2>&1
 }
 
-engine() {  # docker, podman or podman-chroot; $1 the image a run would start
-  if [ -n "$SPRING_CONTAINER_ENGINE" ]; then
-    case "$SPRING_CONTAINER_ENGINE" in
-      docker|podman|podman-chroot) echo "$SPRING_CONTAINER_ENGINE"; return ;;
-      *) say "SPRING_CONTAINER_ENGINE=$SPRING_CONTAINER_ENGINE: docker, podman or podman-chroot" >&2
-         return 2 ;;
-    esac
-  fi
+engine_program() {  # docker or podman, whichever can build here
+  case "${SPRING_CONTAINER_ENGINE:-}" in
+    docker|podman) echo "$SPRING_CONTAINER_ENGINE"; return ;;
+    podman-chroot) echo podman; return ;;
+    "") ;;
+    *) say "SPRING_CONTAINER_ENGINE=$SPRING_CONTAINER_ENGINE: docker, podman or podman-chroot" >&2
+       return 2 ;;
+  esac
   if command -v docker >/dev/null && docker info >/dev/null 2>&1; then echo docker; return; fi
-  if command -v podman >/dev/null; then
-    if podman_runs "$1"; then echo podman; else echo podman-chroot; fi
-    return
-  fi
+  if command -v podman >/dev/null; then echo podman; return; fi
   if command -v docker >/dev/null; then
     say "docker is only a client here (no engine answers 'docker info'), and podman is not" \
       "installed (Debian: apt-get install podman)" >&2
@@ -42,6 +40,56 @@ engine() {  # docker, podman or podman-chroot; $1 the image a run would start
     say "no container engine: neither docker nor podman (Debian: apt-get install podman)" >&2
   fi
   return 1
+}
+
+engine() {  # docker, podman or podman-chroot: how to build from, or run, image $2 with program $1
+  if [ "$1" = docker ] || [ -n "${SPRING_CONTAINER_ENGINE:-}" ]; then
+    echo "${SPRING_CONTAINER_ENGINE:-$1}"
+  elif podman_runs "$2"; then
+    echo podman
+  else
+    echo podman-chroot
+  fi
+}
+
+base_image() {  # the Dockerfile's BASE for program $1: debian:12-slim, else one made here
+  local program=$1 made="localhost/spring-base:debian12-minbase" dir
+  if "$program" image inspect "$base" >/dev/null 2>&1 || "$program" pull -q "$base" >/dev/null 2>&1
+  then
+    echo "$base"; return
+  fi
+  if "$program" image inspect "$made" >/dev/null 2>&1; then
+    say "no registry gives $base: building from $made (made here by debootstrap)" >&2
+    echo "$made"; return
+  fi
+  command -v debootstrap >/dev/null || {
+    say "no registry gives $base, and debootstrap is not installed to make a Debian 12 base" \
+      "(Debian: apt-get install debootstrap)" >&2
+    return 1
+  }
+  say "no registry gives $base: making $made with debootstrap --variant=minbase bookworm" \
+    "(as slim as debian:12-slim: no docs, man pages or apt lists)" >&2
+  local started=$SECONDS
+  dir=$(mktemp -d)
+  local mirror="${SPRING_DEBIAN_MIRROR:-http://deb.debian.org/debian}"
+  debootstrap --variant=minbase bookworm "$dir" "$mirror" >"$dir.log" 2>&1 ||
+    { tail -5 "$dir.log" >&2; rm -rf "$dir" "$dir.log"; return 1; }
+  # debian:12-slim's own dpkg filter, so that later apt installs leave these out too
+  printf '%s\n' 'path-exclude /usr/share/doc/*' 'path-include /usr/share/doc/*/copyright' \
+    'path-exclude /usr/share/man/*' 'path-exclude /usr/share/groff/*' \
+    'path-exclude /usr/share/info/*' 'path-exclude /usr/share/lintian/*' \
+    'path-exclude /usr/share/linda/*' 'path-exclude /var/cache/man/*' \
+    > "$dir/etc/dpkg/dpkg.cfg.d/docker"
+  find "$dir/usr/share/doc" -mindepth 1 -not -name copyright -not -type d -delete
+  rm -rf "$dir"/usr/share/{man,groff,info,lintian,linda}/* "$dir"/var/cache/man/* \
+    "$dir"/var/lib/apt/lists/* "$dir"/var/cache/apt/*
+  tar -C "$dir" -c . | "$program" import \
+    --change 'ENV PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin' \
+    --change 'CMD ["bash"]' - "$made" >/dev/null
+  rm -rf "$dir" "$dir.log"
+  say "made $made in $((SECONDS - started)) s: $(numfmt --to=si --suffix=B \
+    "$("$program" image inspect --format '{{.Size}}' "$made")")" >&2
+  echo "$made"
 }
 
 link_cpu_wheel() {  # the local torch CPU wheel that pip finds (find-links), into docker/wheels/
@@ -69,9 +117,13 @@ link_cpu_wheel() {  # the local torch CPU wheel that pip finds (find-links), int
 }
 
 build() {
-  local how=$1 started took size
+  local program from how started took size
+  program=$(engine_program) || return
+  from=$(base_image "$program") || return
+  how=$(engine "$program" "$from")
   link_cpu_wheel
-  local args=(-f "$root/docker/Dockerfile" --build-arg "SPRING_TORCH=$torch_build" -t "$image")
+  local args=(-f "$root/docker/Dockerfile" --build-arg "BASE=$from"
+    --build-arg "SPRING_TORCH=$torch_build" -t "$image")
   started=$(date +%s)
   case "$how" in
     docker) say "building $image with docker"
@@ -122,14 +174,12 @@ run_in() {  # runs "$@" in the image with engine $1
 
 cmd="${1:-}"; shift || true
 case "$cmd" in
-  build)
-    how=$(engine "$base") || exit $?
-    build "$how" ;;
+  build) build ;;
   demo|test)
-    how=$(engine "$image") || exit $?
-    "${how%-chroot}" image inspect "$image" >/dev/null 2>&1 ||
+    program=$(engine_program) || exit $?
+    "$program" image inspect "$image" >/dev/null 2>&1 ||
       { say "no image $image: ./spring container build first"; exit 1; }
-    run_in "$how" ./spring "$cmd" "$@" ;;
+    run_in "$(engine "$program" "$image")" ./spring "$cmd" "$@" ;;
   *)
     echo "usage: ./spring container build|demo [WORLD]|test [FILTER]"; exit 2 ;;
 esac

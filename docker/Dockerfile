@@ -7,7 +7,8 @@
 # The stack's CMD takes WORLD, AUTONOMOUS and CONTROLLER from the environment (docker run -e ...).
 # torch is its CPU build; --build-arg SPRING_TORCH=cuda takes the CUDA one (several GB more).
 # A torch CPU wheel in docker/wheels/ (./spring container build links the local one there) is
-# installed instead of a download; it reaches install.sh through a bind mount, never a layer.
+# installed instead of a download; it reaches install.sh through a bind mount, never a layer
+# (RUN --mount: BuildKit, docker's builder since Docker 23, or podman/buildah).
 
 # BASE: Debian 12; ./spring container build makes one with debootstrap where no registry answers.
 ARG BASE=docker.io/library/debian:12-slim

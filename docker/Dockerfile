@@ -6,17 +6,17 @@
 #   docker run --rm --network host spring-nvb ./spring test         # every test
 # The stack's CMD takes WORLD, AUTONOMOUS and CONTROLLER from the environment (docker run -e ...).
 # torch is its CPU build; --build-arg SPRING_TORCH=cuda takes the CUDA one (several GB more).
-# A torch CPU wheel in docker/wheels/ (./spring container build links the local one there) is
-# installed instead of a download; it reaches install.sh through a bind mount, never a layer
-# (RUN --mount: BuildKit, docker's builder since Docker 23, or podman/buildah).
+# docker/host/ (README there) holds what this machine offers the install step, through a bind
+# mount that never lands in a layer (RUN --mount: BuildKit, docker's builder since Docker 23, or
+# podman/buildah): a local torch CPU wheel, installed instead of a download, and pip's CA bundle.
 
 # BASE: Debian 12; ./spring container build makes one with debootstrap where no registry answers.
 ARG BASE=docker.io/library/debian:12-slim
 
-# The sources, less docker/wheels: the image copies them from here, so no wheel lands in a layer.
+# The sources, less docker/host: the image copies them from here, so no wheel lands in a layer.
 FROM ${BASE} AS sources
 COPY . /spring
-RUN rm -rf /spring/docker/wheels
+RUN rm -rf /spring/docker/host
 
 FROM ${BASE}
 ARG SPRING_TORCH=cpu
@@ -25,8 +25,9 @@ WORKDIR /spring
 # Install first (a layer that only scripts/ invalidates), then the sources. Nothing is left
 # behind that only the install needed: no pip cache, no apt lists or archives.
 COPY scripts/ scripts/
-RUN --mount=type=bind,source=docker/wheels,target=/wheels \
-    PIP_NO_CACHE_DIR=1 PIP_FIND_LINKS=/wheels SPRING_TORCH=$SPRING_TORCH bash scripts/install.sh \
+RUN --mount=type=bind,source=docker/host,target=/host \
+    if [ -f /host/pip-cert.pem ]; then export PIP_CERT=/host/pip-cert.pem; fi \
+    && PIP_NO_CACHE_DIR=1 PIP_FIND_LINKS=/host SPRING_TORCH=$SPRING_TORCH bash scripts/install.sh \
     && apt-get clean && rm -rf /var/lib/apt/lists/* /var/cache/apt/* /root/.cache /tmp/*
 COPY --from=sources /spring/ /spring/
 RUN ./spring build && rm -rf /root/.cache /tmp/*

@@ -92,28 +92,36 @@ base_image() {  # the Dockerfile's BASE for program $1: debian:12-slim, else one
   echo "$made"
 }
 
-link_cpu_wheel() {  # the local torch CPU wheel that pip finds (find-links), into docker/wheels/
-  [ "$torch_build" = cpu ] || return 0
-  local version dirs=() dir wheel py
-  version=$(sed -n 's/^torch==\([^ ;#]*\).*/\1/p' "$root/scripts/requirements.txt")
-  read -ra dirs <<< "$PIP_FIND_LINKS"
+pip_setting() {  # this machine's pip setting $1 (find-links, cert): its environment, else pip.conf
+  local py
   for py in "${SPRING_VENV:-$root/.venv}/bin/python3" python3; do
     if "$py" -m pip --version >/dev/null 2>&1; then
-      mapfile -t -O "${#dirs[@]}" dirs < <("$py" -m pip config list 2>/dev/null |
-        sed -n "s/^[^=]*find-links='\(.*\)'$/\1/p" | tr ' ' '\n')
-      break
+      "$py" -m pip config list 2>/dev/null | sed -n "s/^[^=]*\.$1='\(.*\)'$/\1/p"
+      return
     fi
   done
-  for dir in "${dirs[@]}"; do
-    dir="${dir#file://}"
-    for wheel in "$dir"/torch-"$version"+cpu-*.whl; do
-      [ -f "$wheel" ] || continue
-      [ -f "$root/docker/wheels/${wheel##*/}" ] ||
-        ln -f "$wheel" "$root/docker/wheels/" 2>/dev/null || cp -f "$wheel" "$root/docker/wheels/"
-      say "torch CPU wheel for the build: ${wheel##*/} (from $dir)"
-      return 0
+}
+
+offer_host_files() {  # into docker/host/: the local torch CPU wheel and pip's CA bundle
+  local version dirs=() dir wheel cert host="$root/docker/host"
+  if [ "$torch_build" = cpu ]; then
+    version=$(sed -n 's/^torch==\([^ ;#]*\).*/\1/p' "$root/scripts/requirements.txt")
+    read -ra dirs <<< "${PIP_FIND_LINKS:-$(pip_setting find-links | tr '\n' ' ')}"
+    for dir in "${dirs[@]}"; do
+      for wheel in "${dir#file://}"/torch-"$version"+cpu-*.whl; do
+        [ -f "$wheel" ] || continue
+        [ -f "$host/${wheel##*/}" ] || ln -f "$wheel" "$host/" 2>/dev/null || cp -f "$wheel" "$host/"
+        say "torch CPU wheel for the build: ${wheel##*/} (from ${dir#file://})"
+        break 2
+      done
     done
-  done
+  fi
+  cert="${PIP_CERT:-$(pip_setting cert | head -1)}"
+  rm -f "$host/pip-cert.pem"
+  if [ -f "$cert" ]; then
+    cp "$cert" "$host/pip-cert.pem"
+    say "pip's CA bundle for the build: $cert"
+  fi
 }
 
 build() {
@@ -121,7 +129,7 @@ build() {
   program=$(engine_program) || return
   from=$(base_image "$program") || return
   how=$(engine "$program" "$from")
-  link_cpu_wheel
+  offer_host_files
   local args=(-f "$root/docker/Dockerfile" --build-arg "BASE=$from"
     --build-arg "SPRING_TORCH=$torch_build" -t "$image")
   started=$(date +%s)

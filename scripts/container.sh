@@ -18,6 +18,7 @@ torch_build="${SPRING_TORCH:-cpu}"
 base="docker.io/library/debian:12-slim"  # the Dockerfile's BASE
 
 say() { echo "[container] $*"; }
+si() { numfmt --to=si --round=nearest --format=%.2f --suffix=B "$@"; }  # 3329667148: 3.33GB
 
 podman_runs() {  # podman can start a container of image $1 here
   podman run --rm --network host "$1" true >/dev/null 2>&1
@@ -87,7 +88,7 @@ base_image() {  # the Dockerfile's BASE for program $1: debian:12-slim, else one
     --change 'ENV PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin' \
     --change 'CMD ["bash"]' - "$made" >/dev/null
   rm -rf "$dir" "$dir.log"
-  say "made $made in $((SECONDS - started)) s: $(numfmt --to=si --suffix=B \
+  say "made $made in $((SECONDS - started)) s: $(si \
     "$("$program" image inspect --format '{{.Size}}' "$made")")" >&2
   echo "$made"
 }
@@ -145,7 +146,7 @@ build() {
   took=$(( $(date +%s) - started ))
   size=$("${how%-chroot}" image inspect --format '{{.Size}}' "$image")
   say "built $image with $how in ${took} s ($((took / 60)) min $((took % 60)) s):" \
-    "$(numfmt --to=si --suffix=B "$size") ($size bytes), torch $torch_build"
+    "$(si "$size") ($size bytes), torch $torch_build"
 }
 
 in_chroot() {  # runs "$@" in /spring of a chroot into a fresh container's file system

@@ -34,9 +34,8 @@ from spring_nvb_msgs.msg import (
 
 TRACKING_TOLERANCE_RAD = 0.1  # joint_states vs the commanded trajectory (50 Hz sampling jitter)
 PERSON = "p1"  # gesture_room.yaml: ahead-left, about 38 deg
-
-
 CLAIM_SKEW_S = 0.5  # how much earlier than its claim a command may reach this test
+
 
 class GestureServerTest(unittest.TestCase):
     @classmethod

@@ -23,3 +23,5 @@ conversation_plan: approach_and_greet  # plan "start conversation" starts (defau
 person_argument: target          # the plans' argument taking the person id (default target)
 nav_goal_topic: /social_mpc/goal # navigation goal, geometry_msgs/PoseStamped (default /social_mpc/goal)
 nav_path_topic: /social_mpc/path # navigation path, nav_msgs/Path (default /social_mpc/path)
+perception_stale_after_s: 2.0    # a learned network's output (social_perception's willingness, engagement,
+                                 # addressee) older than this is shown stale, greyed (s, default 2)

@@ -38,6 +38,7 @@ class MonitorConfig:
     person_argument: str = "target"  # the plans' argument that takes the person id
     nav_goal_topic: str = "/social_mpc/goal"  # navigation goal (geometry_msgs/PoseStamped)
     nav_path_topic: str = "/social_mpc/path"  # planned path (nav_msgs/Path); empty: no goal
+    perception_stale_after_s: float = 2.0  # a learned network's output older than this: stale (s)
 
     def __post_init__(self) -> None:
         def bad(name: str, allowed: str) -> ValueError:
@@ -74,6 +75,7 @@ class MonitorConfig:
             "call_timeout_s",
             "stale_after_s",
             "manager_timeout_s",
+            "perception_stale_after_s",
         ):
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):

@@ -61,6 +61,16 @@ SECTIONS: dict[str, Any] = {
         "hold_reason": "",
         "held": False,
     },
+    # social_perception's networks per tracked person (perception.LearnedPerception.view);
+    # known: the monitor reads their topics
+    "perception": {
+        "known": False,
+        "running": False,
+        "message": "no learned perception running: not read yet",
+        "stale_after_s": 2.0,
+        "people": [],
+        "errors": [],
+    },
 }
 
 

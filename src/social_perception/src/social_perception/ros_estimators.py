@@ -47,6 +47,14 @@ def read_settings() -> tuple[LearnedConfig, dict[str, str]]:
     return LearnedConfig.from_dict(params), topics
 
 
+def read_topics() -> dict[str, str]:
+    """The nodes' output topics as the estimators read them (``TOPICS``' keys, from
+    ``PARAM_NS`` or the defaults), without checking the estimators' other settings: the
+    interaction manager's monitor reads the same topics with this."""
+    params = dict(rospy.get_param(PARAM_NS, {}) or {})
+    return {k: str(params.get(k, v)) for k, v in TOPICS.items()}
+
+
 def stamp_time(header: Any) -> float:
     """The message's time, never later than now (a future stamp would never go stale)."""
     now = rospy.get_time()

@@ -17,6 +17,11 @@ Inputs (all optional: what is absent is shown as absent, never invented):
     /interaction_manager/robot_speech (RobotSpeech)    -> "conversation" robot utterances
     /conversation_gaze/state (std_msgs/String, JSON)   -> "gaze_plan" where the conversation gaze
                                                            planner looks, its priorities, why
+    social_perception's outputs per tracked person     -> "perception" the learned willingness,
+      (<hri_ns>/persons/<id>/willingness, engagement_value, engagement value and level, addressee,
+      learned/engagement_status, addressee: the names     their ages (stale after
+      social_perception.ros_estimators.read_topics reads, perception_stale_after_s)
+      as the learned estimators do)
 The token (reads and overrides): ``config.token``, else the environment's
 SPRING_MONITOR_TOKEN (monitor.launch passes its ``token`` argument that way, so that it is not on
 the parameter server for every node to read), else a random one. It is never logged through
@@ -49,10 +54,12 @@ from spring_common.ros_ownership import ClaimsListener
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_robot import load_frames
 from spring_common.ros_tf import TF_ERRORS, yaw_of
-from std_msgs.msg import String
+from std_msgs.msg import Float32, String
 
+from hri_msgs.msg import EngagementLevel
 from interaction_manager.monitor.config import MonitorConfig
 from interaction_manager.monitor.overrides import OverrideError, Overrides
+from interaction_manager.monitor.perception import LearnedPerception, unavailable_view
 from interaction_manager.monitor.planner import (
     ExplanationLog,
     conversation_view,
@@ -71,11 +78,13 @@ from interaction_manager.monitor.views import (
 )
 from interaction_manager.petri import load_library
 from spring_nvb_msgs.msg import (
+    Addressee,
     DialogueState,
     InteractionState,
     PlanStatusArray,
     RobotSpeech,
     SocialState,
+    Willingness,
 )
 from spring_nvb_msgs.srv import ListPlans, StartPlan, StopPlan
 
@@ -98,6 +107,16 @@ def _status_dict(s) -> dict:  # noqa: ANN001 - spring_nvb_msgs/PlanStatus
         "missing_capabilities": list(s.missing_capabilities),
         "started": s.started.to_sec(),
     }
+
+
+def learned_topics() -> tuple[dict[str, str] | None, str]:
+    """social_perception's output topics, named where its learned estimators read them
+    (``ros_estimators.read_topics``: one source), or (None, why) without social_perception."""
+    try:
+        from social_perception.ros_estimators import read_topics
+    except ImportError as err:  # the package is optional: the page says why nothing shows
+        return None, f"social_perception is not installed ({err})"
+    return read_topics(), ""
 
 
 def _task_dict(t) -> dict:  # noqa: ANN001 - spring_nvb_msgs/TaskState
@@ -151,6 +170,20 @@ class MonitorNode:
         self._tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.people = PeopleListener(self.tf_buffer, reference_frame=self.frames.map)
         self.people.on_speech(self._on_heard)
+        self._perception_subs: dict[str, list[rospy.Subscriber]] = {}
+        self.learned_topics, why = learned_topics()
+        self.perception: LearnedPerception | None = None
+        if self.learned_topics is None:
+            rospy.logwarn(f"monitor: no learned perception view: {why}")
+            self.state.set("perception", unavailable_view(why, config.perception_stale_after_s))
+        else:
+            t = self.learned_topics
+            self.perception = LearnedPerception(
+                config.perception_stale_after_s,
+                source=f"{t['hri_ns'].rstrip('/')}/persons/<id>/{{{t['willingness_topic']}, "
+                f"{t['engagement_value_topic']}, {t['engagement_level_topic']}, "
+                f"{t['addressee_topic']}}}",
+            )
         self.claims: ClaimsListener | None = None
         try:
             self.claims = ClaimsListener(on_change=self._publish_ownership)
@@ -195,6 +228,8 @@ class MonitorNode:
         for s in self._subs:
             s.unregister()
         self.people.close()
+        for pid in list(self._perception_subs):
+            self._drop_perception(pid)
         self.server.stop()
 
     # ---- inputs ------------------------------------------------------------------------------
@@ -374,6 +409,50 @@ class MonitorNode:
             },
         )
 
+    # ---- learned perception ------------------------------------------------------------------
+    def _follow_perception(self, tracked: list[str]) -> None:
+        """Subscribes to each tracked person's learned outputs, drops those who left."""
+        if self.perception is None:
+            return
+        for pid in [p for p in self._perception_subs if p not in tracked]:
+            self._drop_perception(pid)
+        self.perception.track(tracked)
+        t = self.learned_topics
+        for pid in tracked:
+            if pid in self._perception_subs:
+                continue
+            base = f"{t['hri_ns'].rstrip('/')}/persons/{pid}"
+            self._perception_subs[pid] = [
+                rospy.Subscriber(f"{base}/{t['willingness_topic']}", Willingness,
+                                 self._on_willingness, callback_args=pid, queue_size=2),
+                rospy.Subscriber(f"{base}/{t['engagement_value_topic']}", Float32,
+                                 self._on_engagement_value, callback_args=pid, queue_size=2),
+                rospy.Subscriber(f"{base}/{t['engagement_level_topic']}", EngagementLevel,
+                                 self._on_engagement_level, callback_args=pid, queue_size=2),
+                rospy.Subscriber(f"{base}/{t['addressee_topic']}", Addressee,
+                                 self._on_addressee, callback_args=pid, queue_size=2),
+            ]
+
+    def _drop_perception(self, pid: str) -> None:
+        for sub in self._perception_subs.pop(pid, []):
+            sub.unregister()
+
+    def _on_willingness(self, msg: Willingness, pid: str) -> None:
+        self.perception.put_willingness(
+            pid, time.monotonic(), msg.action, list(msg.probabilities), msg.person_id
+        )
+
+    def _on_engagement_value(self, msg: Float32, pid: str) -> None:
+        self.perception.put_engagement_value(pid, time.monotonic(), msg.data)
+
+    def _on_engagement_level(self, msg: EngagementLevel, pid: str) -> None:
+        self.perception.put_engagement_level(pid, time.monotonic(), msg.level)
+
+    def _on_addressee(self, msg: Addressee, pid: str) -> None:
+        self.perception.put_addressee(
+            pid, time.monotonic(), msg.addressee, list(msg.probabilities), msg.person_id
+        )
+
     # ---- scene -------------------------------------------------------------------------------
     def _lookup(self, child: str) -> tuple[object | None, str]:
         """The transform map -> child if fresh, else (None, why)."""
@@ -408,13 +487,22 @@ class MonitorNode:
             gaze = (tf.translation.x, tf.translation.y, tf.translation.z)
         with self._lock:
             goal, path, social = self._goal, list(self._path), dict(self._social)
+        persons = self.people.persons()
+        if self.perception is not None:
+            self._follow_perception(self.people.tracked_ids())
+            self.state.set(
+                "perception",
+                self.perception.view(
+                    time.monotonic(), speaking=[p.id for p in persons.values() if p.speaking]
+                ),
+            )
         self.state.set(
             "scene",
             scene_view(
                 robot,
                 self._robot_radius(),
                 gaze,
-                self.people.persons().values(),
+                persons.values(),
                 self.people.groups(),
                 goal=goal,
                 path=path,

@@ -8,7 +8,8 @@ reconnects by itself, every ``retry`` ms, after the stack restarts).
 Endpoints (every one but the page, its files and /api/health needs the token):
     GET  /                       the page (web/index.html); /static/<file> its script and style
     GET  /api/state              {"version", "server_id", "sections": {map, scene, planner,
-                                 conversation, overrides, ownership, autonomy}}
+                                 conversation, overrides, ownership, autonomy, gaze_plan,
+                                 perception}}
     GET  /api/<section>          one section
     GET  /api/health             {"ok": true, "server_id", "version"} (no token: a liveness probe)
     GET  /api/events             text/event-stream: "snapshot" (the whole state) at connection,

@@ -117,7 +117,7 @@ function renderAll(names) {
   const renderers = { map: renderMap, scene: renderScene, planner: renderPlanner,
                       conversation: renderConversation, overrides: renderOverrides,
                       ownership: renderOwnership, autonomy: renderAutonomy,
-                      gaze_plan: renderGazePlan };
+                      gaze_plan: renderGazePlan, perception: renderPerception };
   for (const n of names) if (renderers[n]) renderers[n](view.sections[n]);
   document.body.dataset.version = String(Date.now());
 }
@@ -382,6 +382,79 @@ function renderGazePlan(g) {
     list.append(li);
   }
   $("gaze-plan-errors").textContent = ((g && g.errors) || []).join("; ");
+}
+
+// ---- learned perception (social_perception's networks) -----------------------------------
+// One row per tracked person: willingness (action and a bar per probability), engagement value
+// and level, addressee (while the person speaks); a stale entry is greyed, an invalid one says why.
+function ageText(e) { return e.stale ? `${e.age_s} s ago, stale` : `${e.age_s} s`; }
+
+function probabilityBars(pairs, chosen) {
+  const box = el("span", { class: "bars" });
+  for (const [name, p] of pairs || []) {
+    const item = el("span", { class: name === chosen ? "bar chosen" : "bar",
+                              "data-class": name, "data-p": p, title: `${name}: ${f2(p)}` });
+    item.append(el("meter", { min: 0, max: 1, value: p }), el("span", { class: "bar-label" },
+                                                                `${name} ${f2(p)}`));
+    box.append(item);
+  }
+  return box;
+}
+
+function perceptionCell(kind, e, speaking) {
+  const td = el("td", { class: `learned ${kind}` });
+  if (!e) {
+    td.classList.add("none");
+    td.textContent = kind === "addressee" ? (speaking ? "speaking, no output" : "not speaking")
+      : "no output";
+    return td;
+  }
+  td.dataset.stale = e.stale ? "true" : "false";
+  td.dataset.valid = e.valid ? "true" : "false";
+  if (e.stale) td.classList.add("stale");
+  if (!e.valid) {
+    td.classList.add("invalid");
+    td.append(el("span", { class: "refused" }, `invalid: ${e.error}`), " ",
+              el("span", { class: "time" }, ageText(e)));
+    return td;
+  }
+  if (kind === "willingness") {
+    td.dataset.action = e.action;
+    td.append(el("span", { class: "name" }, e.action), " ", el("span", { class: "time" }, ageText(e)),
+              probabilityBars(e.probabilities, e.action));
+  } else if (kind === "engagement") {
+    td.dataset.level = e.level || "";
+    const value = e.value === null ? "?" : f2(e.value);
+    td.append(el("span", { class: `swatch eng-${e.level || "unknown"}` }),
+              el("span", { class: "name" }, `${value} ${e.level || ""}`), " ",
+              el("span", { class: "time" }, ageText(e)));
+  } else {
+    td.dataset.addressee = e.addressee;
+    td.append(el("span", { class: "name" }, `to ${e.addressee}`), " ",
+              el("span", { class: "time" }, ageText(e)), probabilityBars(e.probabilities, e.addressee));
+  }
+  return td;
+}
+
+function renderPerception(lp) {
+  const line = $("perception-state");
+  line.dataset.running = lp && lp.running ? "true" : "false";
+  line.textContent = !lp ? "no learned perception running"
+    : (lp.message || `learned networks running (stale after ${lp.stale_after_s} s)`);
+  line.className = lp && lp.running ? "" : "muted";
+  const table = $("perception");
+  const body = clear(table.tBodies[0]);
+  const people = (lp && lp.people) || [];
+  table.hidden = !people.length; // no learned node publishing: the line above says so
+  for (const p of people) {
+    const tr = el("tr", { "data-id": p.id });
+    tr.append(el("td", {}, p.speaking ? `${p.id} (speaking)` : p.id),
+              perceptionCell("willingness", p.willingness, p.speaking),
+              perceptionCell("engagement", p.engagement, p.speaking),
+              perceptionCell("addressee", p.addressee, p.speaking));
+    body.append(tr);
+  }
+  $("perception-errors").textContent = ((lp && lp.errors) || []).join("; ");
 }
 
 // ---- conversation --------------------------------------------------------------------------

@@ -33,7 +33,7 @@ from spring_common.testing import wait_for
 from std_msgs.msg import String
 
 from hri_msgs.msg import IdsList, LiveSpeech
-from spring_nvb_msgs.msg import InteractionState, PartClaim
+from spring_nvb_msgs.msg import InteractionState, PartClaim, Willingness
 
 TOKEN = "monitor-test-token"
 
@@ -274,6 +274,34 @@ class TestMonitorNode(unittest.TestCase):
         msg.autonomous, msg.hold_remaining_s, msg.hold_reason = True, 0.0, ""
         msg.external_goals = []
         wait_for(lambda: not (a := autonomy())["held"] and a["autonomous"], 10.0, "no hold")
+        pub.unregister()
+
+    def test_learned_perception_section(self) -> None:
+        """No learned node runs here: the section says so; a willingness on a tracked person's
+        topic shows, a NaN one is marked invalid, and the monitor goes on."""
+        section = wait_for(
+            lambda: (v := self.get("/api/perception")[1])["known"] and v, 10.0, "the section"
+        )
+        self.assertFalse(section["running"])
+        self.assertTrue(section["message"].startswith("no learned perception running"), section)
+        self.assertEqual(section["people"], [])
+        pub = rospy.Publisher("/humans/persons/p1/willingness", Willingness, queue_size=5)
+        msg = Willingness(person_id="p1", action="greet", probabilities=[0.1, 0.2, 0.7])
+
+        def p1() -> dict:
+            pub.publish(msg)
+            people = self.get("/api/perception")[1]["people"]
+            return next((p for p in people if p["id"] == "p1"), {}).get("willingness") or {}
+
+        w = wait_for(lambda: (w := p1()).get("valid") and w, 10.0, "p1's willingness shown")
+        self.assertEqual((w["action"], w["probabilities"][2]), ("greet", ["greet", 0.7]))
+        view = self.get("/api/perception")[1]
+        self.assertTrue(view["running"])
+        self.assertIn("p2", [p["id"] for p in view["people"]])  # tracked, nothing learned
+        msg.probabilities = [math.nan, 0.5, 0.5]
+        w = wait_for(lambda: (w := p1()) and w["valid"] is False and w, 10.0, "marked invalid")
+        self.assertIn("not finite", w["error"])
+        self.assertEqual(self.get("/api/health")[0], 200)
         pub.unregister()
 
 

@@ -77,6 +77,40 @@ topics:
     type: hri_msgs/LiveSpeech
     robot: publishes
     advice: start the robot's speech recognition publishing per voice (ROS4HRI hri_msgs/LiveSpeech)
+  - name: /humans/voices/{id}/is_speaking    # ROS4HRI: who speaks now (gaze at speakers, the addressee network)
+    type: std_msgs/Bool
+    robot: publishes
+    required: false
+    advice: start the robot's voice activity detection publishing per voice (without it nobody counts as speaking; the learned addressee node has no speaker to run on)
+  # The head camera and ROS4HRI's 2-D perception: only social_perception's learned perception
+  # nodes (willingness, engagement, addressee) read them. Off in the default stack (the fake
+  # ARI's camera/enabled is false unless camera:=true or perception:=true): warnings there.
+  # /humans/faces/{id}/cropped is not listed: the networks cut their own face crops.
+  - name: /head_front_camera/color/image_raw # the head camera's image (learned perception)
+    type: sensor_msgs/Image
+    robot: publishes
+    required: false
+    advice: on a real ARI start the head camera driver (PAL's ARI publishes it under head_front_camera/color); here `./spring launch camera:=true` or `perception:=true`; only social_perception's learned perception nodes need it
+  - name: /head_front_camera/color/camera_info  # its pinhole model (learned perception)
+    type: sensor_msgs/CameraInfo
+    robot: publishes
+    required: false
+    advice: on a real ARI start the head camera driver (PAL's ARI publishes it under head_front_camera/color); here `./spring launch camera:=true` or `perception:=true`; only social_perception's learned perception nodes need it
+  - name: /humans/bodies/{id}/roi            # ROS4HRI: a body's box on the image (learned perception)
+    type: hri_msgs/NormalizedRegionOfInterest2D
+    robot: publishes
+    required: false
+    advice: on a real ARI start the head camera and a ROS4HRI body detector (hri_msgs >= 0.8 NormalizedRegionOfInterest2D); here `./spring launch camera:=true` or `perception:=true`; only social_perception's learned perception nodes need it
+  - name: /humans/bodies/{id}/skeleton2d     # ROS4HRI: a body's 2-D keypoints (learned addressee)
+    type: hri_msgs/Skeleton2D
+    robot: publishes
+    required: false
+    advice: on a real ARI start the head camera and a ROS4HRI 2-D skeleton estimator; here `./spring launch camera:=true` or `perception:=true`; only social_perception's learned perception nodes need it
+  - name: /humans/faces/{id}/roi             # ROS4HRI: a face's box on the image (learned addressee)
+    type: hri_msgs/NormalizedRegionOfInterest2D
+    robot: publishes
+    required: false
+    advice: on a real ARI start the head camera and a ROS4HRI face detector; here `./spring launch camera:=true` or `perception:=true`; only social_perception's learned perception nodes need it
 
 frames:
   # keys of frames.yaml; each must be in the TF tree, connected to the map frame
@@ -94,6 +128,9 @@ frames:
     advice: the description must have the head camera link; frames.yaml names it
   - key: eyes
     advice: the description must have the link between the eyes (gaze origin); frames.yaml names it
+  - key: camera_optical
+    advice: the description must have the head camera's optical frame (z forward, x right, y down; PAL's ari_description names it head_front_camera_color_optical_frame), the camera images' frame_id; frames.yaml names it; only social_perception's learned perception nodes need it
+    required: false
   - key: gaze_target
     advice: the eyes node publishes it; without it gaze shows no target on the monitor
     required: false

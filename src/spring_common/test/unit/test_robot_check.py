@@ -46,6 +46,7 @@ def good() -> Observation:
     parents = {FRAMES["odom"]: FRAMES["map"], FRAMES["base"]: FRAMES["odom"]}
     for key in ("head_pan", "head_tilt", "camera", "eyes", "gaze_target"):
         parents[FRAMES[key]] = FRAMES["base"]
+    parents[FRAMES["camera_optical"]] = FRAMES["camera"]
     return Observation(topics=topics, tf_parents=parents, robot_description=URDF,
                        base_limits=BASE)
 
@@ -133,9 +134,51 @@ def test_optional_topic_is_a_warning():
     assert rc.exit_status(rows) == 0
 
 
+# what the learned perception nodes read: the fake ARI publishes it only with its camera on
+CAMERA_TOPICS = ("/head_front_camera/color/image_raw", "/head_front_camera/color/camera_info",
+                 "/humans/bodies/{id}/roi", "/humans/bodies/{id}/skeleton2d",
+                 "/humans/faces/{id}/roi")
+
+
+def test_the_camera_entries_ok_with_the_camera_and_warnings_without():
+    needs = {n.name: n for n in REQ.topics}
+    assert set(CAMERA_TOPICS) <= set(needs)
+    assert not any(needs[name].required for name in CAMERA_TOPICS)
+    advice = needs["/head_front_camera/color/image_raw"].advice
+    assert "camera:=true" in advice and "perception:=true" in advice
+    # the camera on (the fake ARI with camera:=true, a person p1 in view): each line ok
+    rows, by_name = rows_of(good())
+    for name in CAMERA_TOPICS:
+        assert by_name[name].verdict == rc.OK, by_name[name]
+    assert "hri_msgs/NormalizedRegionOfInterest2D, ids p1" in by_name[
+        "/humans/bodies/{id}/roi"].detail
+    optical = by_name[FRAMES["camera_optical"]]
+    assert (optical.verdict, optical.detail) == (rc.OK,
+                                                 f"camera_optical, parent {FRAMES['camera']}")
+    # the camera off (the default stack): the image topics gone, no per-id 2-D topic on the
+    # master; the robot tracks p1 all the same. Warnings, exit 0
+    off = {name: topic for name, topic in good().topics.items()
+           if not any(name == t or (n.pattern and n.pattern.match(name))
+                      for t in CAMERA_TOPICS for n in [needs[t]])}
+    rows, by_name = rows_of(dataclasses.replace(good(), topics=off))
+    assert {r.name: r.verdict for r in rows if r.verdict != rc.OK} == {
+        "/head_front_camera/color/image_raw": rc.MISSING,
+        "/head_front_camera/color/camera_info": rc.MISSING,
+        "/humans/bodies/{id}/roi": rc.NOT_SEEN, "/humans/bodies/{id}/skeleton2d": rc.NOT_SEEN,
+        "/humans/faces/{id}/roi": rc.NOT_SEEN}
+    assert {r.mark for r in rows if r.verdict != rc.OK} == {"warn"}
+    assert rc.exit_status(rows) == 0
+    assert "camera:=true" in by_name["/head_front_camera/color/image_raw"].advice
+    # no optical frame in TF: a warning too
+    parents = {c: p for c, p in good().tf_parents.items() if c != FRAMES["camera_optical"]}
+    rows, by_name = rows_of(dataclasses.replace(good(), tf_parents=parents))
+    assert by_name[FRAMES["camera_optical"]].mark == "warn" and rc.exit_status(rows) == 0
+
+
 def test_frame_verdicts():
     parents = dict(good().tf_parents)
-    del parents[FRAMES["camera"]]                       # missing
+    del parents[FRAMES["camera"]]                       # missing (its optical frame with it)
+    del parents[FRAMES["camera_optical"]]
     parents[FRAMES["eyes"]] = "somewhere"               # a tree of its own
     parents[FRAMES["base"]] = FRAMES["map"]             # skips odom
     del parents[FRAMES["gaze_target"]]                  # optional

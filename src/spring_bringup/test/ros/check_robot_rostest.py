@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """rostest client of check_robot_*.test: runs `rosrun spring_bringup check_robot.py` against the
 fake ARI once it is up, and reads its table. ~missing (a topic name, default none): the launch
-file removed that interface, which must be the one failing line, with its advice."""
+file removed that interface, which must be the one failing line, with its advice. ~warn (names,
+default none): the lines that must be warnings (the optional ones the launch file leaves out:
+the head camera's, the camera being off), every other line ok or the one failing."""
 
 import subprocess
 import unittest
@@ -36,14 +38,16 @@ class TestCheckRobot(unittest.TestCase):
         rows = table_rows(output)
         self.assertGreater(len(rows), 30, output)
         missing = rospy.get_param("~missing", "")
+        warn = sorted(rospy.get_param("~warn", []))
+        self.assertEqual(sorted(r.split()[2] for r in rows if r.startswith("warn ")), warn,
+                         output)
         if not missing:
             self.assertEqual(done.returncode, 0, output)
-            self.assertEqual([r for r in rows if not r.startswith("OK ")], [], output)
+            self.assertEqual([r for r in rows if r.split()[0] not in ("OK", "warn")], [], output)
             return
         self.assertEqual(done.returncode, 1, output)
         failing = [r.split() for r in rows if r.startswith("FAIL ")]
         self.assertEqual([r[:4] for r in failing], [["FAIL", "topic", missing, "missing"]], output)
-        self.assertEqual([r for r in rows if r.split()[0] not in ("OK", "FAIL")], [], output)
         interfaces = Path(rospkg.RosPack().get_path("spring_bringup"), "config", "robot",
                           "interfaces.yaml")
         advice = next(t["advice"] for t in yaml.safe_load(interfaces.read_text())["topics"]

@@ -30,10 +30,30 @@ from typing import Any, Generic, TypeVar
 from .config import dataclass_from_mapping
 
 T = TypeVar("T")
-# the topics the ROS adapter reads (``config/estimators.yaml``), under <hri_ns>/persons/<id>/
+# the nodes' output topics, under <hri_ns>/persons/<id>/ (``config/estimators.yaml``): the one
+# source of their names, which the perception nodes publish on, the ROS adapter and the
+# monitor read (``ros_estimators.read_topics``)
 TOPICS = {"hri_ns": "/humans", "willingness_topic": "willingness",
           "engagement_value_topic": "engagement_value",
           "engagement_level_topic": "learned/engagement_status", "addressee_topic": "addressee"}
+
+
+def check_topics(topics: Mapping[str, Any]) -> dict[str, str]:
+    """``topics`` (``TOPICS``' keys) checked: ``hri_ns`` absolute, each ``*_topic`` a non-empty
+    name relative to the person's namespace; else a ValueError naming the key."""
+    out = {k: topics.get(k, v) for k, v in TOPICS.items()}
+    for key, value in out.items():
+        if not isinstance(value, str) or not value.strip("/") or (
+                value.startswith("/") != (key == "hri_ns")):
+            want = "an absolute namespace" if key == "hri_ns" else (
+                "a name relative to /humans/persons/<id>/")
+            raise ValueError(f"learned_estimators.{key}: {value!r} must be {want}")
+    return out
+
+
+def person_topic(topics: Mapping[str, str], pid: str, key: str) -> str:
+    """Person ``pid``'s topic ``key`` of ``TOPICS`` (``willingness_topic``, ...), absolute."""
+    return f"{topics['hri_ns'].rstrip('/')}/persons/{pid}/{topics[key]}"
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,8 @@ social_perception.ros_estimators:LearnedAddresseeEstimator``). Each is built as 
 by the manager (``params``: the analyzer's or the tracking parameters, unused here but for the
 addressee's robot names and distance), reads its own settings from the parameter server under
 ``PARAM_NS`` (``config/estimators.yaml``, loaded by perception.launch; defaults without it),
-subscribes per person to the perception nodes' outputs and decides with the ROS-free
+subscribes per person to the perception nodes' outputs (topic names ``TOPICS`` from the same
+parameters, which the nodes publish on: ``read_topics``) and decides with the ROS-free
 `estimators` classes.
 """
 
@@ -34,6 +35,8 @@ from social_perception.estimators import (
     LearnedEngagement,
     LearnedIntent,
     WillingnessOutput,
+    check_topics,
+    person_topic,
 )
 from spring_nvb_msgs.msg import Addressee, Willingness
 
@@ -43,15 +46,18 @@ PARAM_NS = "/social_perception/learned_estimators"
 def read_settings() -> tuple[LearnedConfig, dict[str, str]]:
     """(the estimators' config, the topic names) from ``PARAM_NS``."""
     params = dict(rospy.get_param(PARAM_NS, {}) or {})
-    topics = {k: str(params.pop(k, v)) for k, v in TOPICS.items()}
+    topics = check_topics({k: params.pop(k) for k in TOPICS if k in params})
     return LearnedConfig.from_dict(params), topics
 
 
-def read_topics() -> dict[str, str]:
+def read_topics(checked: bool = False) -> dict[str, str]:
     """The nodes' output topics as the estimators read them (``TOPICS``' keys, from
     ``PARAM_NS`` or the defaults), without checking the estimators' other settings: the
-    interaction manager's monitor reads the same topics with this."""
+    perception nodes publish on them (``checked``: a bad name is a ValueError naming it, as
+    for the estimators) and the interaction manager's monitor reads them with this."""
     params = dict(rospy.get_param(PARAM_NS, {}) or {})
+    if checked:
+        return check_topics({k: params[k] for k in TOPICS if k in params})
     return {k: str(params.get(k, v)) for k, v in TOPICS.items()}
 
 
@@ -84,13 +90,12 @@ class LearnedIntentEstimator(LearnedIntent):
     def __init__(self, _params: Any) -> None:
         config, topics = read_settings()
         super().__init__(config, LatestOutputs(config.max_people))
-        base = topics["hri_ns"].rstrip("/")
 
         def make(pid: str) -> list[rospy.Subscriber]:
             def cb(msg: Willingness) -> None:
                 self.outputs.put(pid, stamp_time(msg.header), WillingnessOutput(
                     msg.action, tuple(msg.probabilities)))
-            return [rospy.Subscriber(f"{base}/persons/{pid}/{topics['willingness_topic']}",
+            return [rospy.Subscriber(person_topic(topics, pid, "willingness_topic"),
                                      Willingness, cb, queue_size=1)]
         self.topics = PersonTopics(make)
 
@@ -109,7 +114,6 @@ class LearnedEngagementEstimator(LearnedEngagement):
     def __init__(self, _params: Any) -> None:
         config, topics = read_settings()
         super().__init__(config, LatestOutputs(config.max_people))
-        base = topics["hri_ns"].rstrip("/")
         self._levels: dict[str, str] = {}
         self._values: dict[str, float] = {}
 
@@ -127,11 +131,10 @@ class LearnedEngagementEstimator(LearnedEngagement):
             def value(msg: Float32) -> None:
                 self._values[pid] = float(msg.data)
                 both()
-            person = f"{base}/persons/{pid}"
-            return [rospy.Subscriber(f"{person}/{topics['engagement_level_topic']}",
+            return [rospy.Subscriber(person_topic(topics, pid, "engagement_level_topic"),
                                      EngagementLevel, level, queue_size=1),
-                    rospy.Subscriber(f"{person}/{topics['engagement_value_topic']}", Float32,
-                                     value, queue_size=1)]
+                    rospy.Subscriber(person_topic(topics, pid, "engagement_value_topic"),
+                                     Float32, value, queue_size=1)]
         self.topics = PersonTopics(make)
 
     def update(self, t: float, facts: Any) -> tuple[str, float]:
@@ -161,7 +164,7 @@ class LearnedAddresseeEstimator(LearnedAddressee):
             def cb(msg: Addressee) -> None:
                 self.outputs.put(pid, stamp_time(msg.header), AddresseeOutput(
                     msg.addressee, tuple(msg.probabilities)))
-            return [rospy.Subscriber(f"{base}/persons/{pid}/{topics['addressee_topic']}",
+            return [rospy.Subscriber(person_topic(topics, pid, "addressee_topic"),
                                      Addressee, cb, queue_size=1)]
         self.topics = PersonTopics(make)
         self._tracked = rospy.Subscriber(f"{base}/persons/tracked", IdsList, self._on_tracked,

@@ -17,6 +17,7 @@
        doc="the addressee network's checkpoint"/>
   <arg name="config" default="$(find social_perception)/config/perception.yaml" doc="the nodes' parameters"/>
 
+  <!-- hri_ns and the *_topic names here are the nodes' too: they publish where the estimators read -->
   <rosparam command="load" ns="/social_perception/learned_estimators"
             file="$(find social_perception)/config/estimators.yaml"/>
   <node if="$(arg willingness)" pkg="social_perception" type="willingness_node.py" name="willingness_net"

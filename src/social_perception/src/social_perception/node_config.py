@@ -1,4 +1,9 @@
-"""The perception nodes' parameters (``config/perception.yaml``), read once and validated."""
+"""The perception nodes' parameters (``config/perception.yaml``), read once and validated.
+
+Their ROS4HRI namespace and output topic names are not here: the nodes take them from the
+learned estimators' parameters (``config/estimators.yaml``, ``ros_estimators.read_topics``), so
+that publisher and subscribers share one name. ``OUTPUTS``: which of those topics each node
+publishes."""
 
 from __future__ import annotations
 
@@ -13,6 +18,12 @@ from .online import OnlineConfig
 
 PACKAGE_DIR = Path(__file__).resolve().parents[2]
 MODELS = ("willingness", "engagement", "addressee")
+# per node, the keys of ``estimators.TOPICS`` it publishes on (per person)
+OUTPUTS = {"willingness": ("willingness_topic",),
+           "engagement": ("engagement_value_topic", "engagement_level_topic"),
+           "addressee": ("addressee_topic",)}
+# keys this file had, now in config/estimators.yaml (one source for nodes and estimators)
+MOVED = ("hri_ns", "engagement_level_topic")
 
 
 def shipped_checkpoint(name: str) -> Path:
@@ -27,21 +38,18 @@ class NodeConfig:
     model: str = "willingness"
     checkpoint: str = ""  # "" = the shipped models/<model>.pt
     image_topic: str = "/head_front_camera/color/image_raw"
-    hri_ns: str = "/humans"
     tick_hz: float = 20.0
     torch_threads: int = 1
     warn_every_s: float = 10.0
     retry_checkpoint_s: float = 10.0
-    engagement_level_topic: str = "learned/engagement_status"
     online: OnlineConfig = field(default_factory=OnlineConfig)
 
     def __post_init__(self) -> None:
         if self.model not in MODELS:
             raise ValueError(f"perception.model: {self.model!r} must be one of {MODELS}")
-        for name in ("image_topic", "hri_ns"):
-            v = getattr(self, name)
-            if not isinstance(v, str) or not v.startswith("/"):
-                raise ValueError(f"perception.{name}: {v!r} must be an absolute topic name")
+        if not isinstance(self.image_topic, str) or not self.image_topic.startswith("/"):
+            raise ValueError(f"perception.image_topic: {self.image_topic!r} must be an "
+                             "absolute topic name")
         for name in ("tick_hz", "warn_every_s", "retry_checkpoint_s"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
@@ -50,9 +58,6 @@ class NodeConfig:
         if isinstance(self.torch_threads, bool) or not isinstance(self.torch_threads, int) or (
                 self.torch_threads < 1):
             raise ValueError(f"perception.torch_threads: {self.torch_threads!r} must be >= 1")
-        if not self.engagement_level_topic or self.engagement_level_topic.startswith("/"):
-            raise ValueError(f"perception.engagement_level_topic: "
-                             f"{self.engagement_level_topic!r} must be relative to the person's")
 
     @property
     def checkpoint_path(self) -> Path:
@@ -62,5 +67,10 @@ class NodeConfig:
     def from_params(cls, params: Mapping[str, Any]) -> NodeConfig:
         """From the node's private parameters; an unknown one is an error naming it."""
         values = dict(params)
+        for key in MOVED:
+            if key in values:
+                raise ValueError(f"perception.{key}: set it in config/estimators.yaml "
+                                 f"(/social_perception/learned_estimators/{key}), where the "
+                                 "nodes and the learned estimators read it")
         values["online"] = OnlineConfig.from_dict(values.get("online"))
         return dataclass_from_mapping(cls, "perception", values)

@@ -7,11 +7,16 @@ each voice's ``is_speaking``. Callbacks only store; a timer at ``tick_hz`` takes
 frames (`online.FrameAssembler`) and runs the node's network (`inference`) on them, then
 publishes per person under ``<hri_ns>/persons/<id>/``:
 
-- willingness: ``willingness`` (spring_nvb_msgs/Willingness);
-- engagement: ``engagement_value`` (std_msgs/Float32) and ``engagement_level_topic``
-  (hri_msgs/EngagementLevel, default ``learned/engagement_status``: the social state node owns
-  ``engagement_status``);
-- addressee: ``addressee`` (spring_nvb_msgs/Addressee), for a person whose voice speaks.
+- willingness: ``willingness_topic`` (spring_nvb_msgs/Willingness, default ``willingness``);
+- engagement: ``engagement_value_topic`` (std_msgs/Float32, default ``engagement_value``) and
+  ``engagement_level_topic`` (hri_msgs/EngagementLevel, default ``learned/engagement_status``:
+  the social state node owns ``engagement_status``);
+- addressee: ``addressee_topic`` (spring_nvb_msgs/Addressee, default ``addressee``), for a
+  person whose voice speaks.
+
+``hri_ns`` and the ``*_topic`` names are the learned estimators' (``ros_estimators.read_topics``:
+``/social_perception/learned_estimators``, ``config/estimators.yaml``, the defaults of
+``estimators.TOPICS``), so that the nodes publish where the estimators and the monitor read.
 
 A missing checkpoint is said once at start and every ``retry_checkpoint_s`` while it is tried
 again; the node publishes nothing meanwhile. Bad input (NaN ROI, an empty or odd image, an id
@@ -31,6 +36,7 @@ from std_msgs.msg import Bool, Float32, Header, String
 
 from hri_msgs.msg import EngagementLevel, IdsList, NormalizedRegionOfInterest2D, Skeleton2D
 from social_perception.dataset_config import load_dataset_config
+from social_perception.estimators import check_topics, person_topic
 from social_perception.inference import (
     AddresseeRunner,
     CheckpointError,
@@ -38,8 +44,9 @@ from social_perception.inference import (
     WillingnessRunner,
     load_network,
 )
-from social_perception.node_config import NodeConfig
+from social_perception.node_config import OUTPUTS, NodeConfig
 from social_perception.online import FrameAssembler, IdMap, person_views
+from social_perception.ros_estimators import read_topics
 from spring_nvb_msgs.msg import Addressee, Willingness
 
 
@@ -76,10 +83,14 @@ class _Topics:
 
 
 class PerceptionNode:
-    """One of the three nodes (``config.model``); see the module docstring."""
+    """One of the three nodes (``config.model``); see the module docstring. ``topics``: the
+    ROS4HRI namespace and output names (``estimators.TOPICS``' keys; default: ``read_topics``,
+    the learned estimators' parameters, checked)."""
 
-    def __init__(self, config: NodeConfig) -> None:
+    def __init__(self, config: NodeConfig, topics: dict[str, str] | None = None) -> None:
         self.c = config
+        self.topics = read_topics(checked=True) if topics is None else check_topics(topics)
+        self.hri_ns = self.topics["hri_ns"].rstrip("/")
         torch.set_num_threads(config.torch_threads)
         self.min_body_px = load_dataset_config().sampling.min_body_px
         self.frames = FrameAssembler(config.online)
@@ -91,7 +102,7 @@ class PerceptionNode:
         self._lock = threading.Lock()
         self._pubs: dict[str, list[rospy.Publisher]] = {}
         self._load()
-        ns = config.hri_ns.rstrip("/")
+        ns = self.hri_ns
         self._persons = _Topics(self._person_subs)
         self._bodies = _Topics(self._body_subs)
         self._faces = _Topics(self._face_subs)
@@ -153,7 +164,7 @@ class PerceptionNode:
                 self.speaking = {v: s for v, s in self.speaking.items() if v in topics.subs}
 
     def _person_subs(self, pid: str) -> list[rospy.Subscriber]:
-        base = f"{self.c.hri_ns.rstrip('/')}/persons/{pid}"
+        base = f"{self.hri_ns}/persons/{pid}"
 
         def setter(kind: str):
             def cb(msg: String) -> None:
@@ -164,7 +175,7 @@ class PerceptionNode:
                 for k in ("body", "face", "voice")]
 
     def _body_subs(self, bid: str) -> list[rospy.Subscriber]:
-        base = f"{self.c.hri_ns.rstrip('/')}/bodies/{bid}"
+        base = f"{self.hri_ns}/bodies/{bid}"
 
         def roi(msg: NormalizedRegionOfInterest2D) -> None:
             with self._lock:
@@ -184,14 +195,14 @@ class PerceptionNode:
         def roi(msg: NormalizedRegionOfInterest2D) -> None:
             with self._lock:
                 self.frames.add_face(fid, msg.header.stamp.to_sec(), box_of(msg))
-        return [rospy.Subscriber(f"{self.c.hri_ns.rstrip('/')}/faces/{fid}/roi",
+        return [rospy.Subscriber(f"{self.hri_ns}/faces/{fid}/roi",
                                  NormalizedRegionOfInterest2D, roi, queue_size=4)]
 
     def _voice_subs(self, vid: str) -> list[rospy.Subscriber]:
         def speaking(msg: Bool) -> None:
             with self._lock:
                 self.speaking[vid] = bool(msg.data)
-        return [rospy.Subscriber(f"{self.c.hri_ns.rstrip('/')}/voices/{vid}/is_speaking", Bool,
+        return [rospy.Subscriber(f"{self.hri_ns}/voices/{vid}/is_speaking", Bool,
                                  speaking, queue_size=1)]
 
     # -- the timer: inference and publishing ------------------------------------------------------
@@ -236,30 +247,33 @@ class PerceptionNode:
         model = self.c.model
         if model == "willingness":
             for pid, w in self.runner.step(frame, views).items():
-                self._pub(pid, "willingness", Willingness).publish(Willingness(
+                self._pub(pid, "willingness_topic", Willingness).publish(Willingness(
                     header=header, person_id=pid, action=w.action, probabilities=w.probabilities))
         elif model == "engagement":
             for pid, e in self.runner.step(frame.stamp, frame, views).items():
                 value_pub, level_pub = self._pubs_of(pid, (
-                    ("engagement_value", Float32), (self.c.engagement_level_topic,
-                                                    EngagementLevel)))
+                    ("engagement_value_topic", Float32), ("engagement_level_topic",
+                                                          EngagementLevel)))
                 value_pub.publish(Float32(data=e.value))
                 level_pub.publish(EngagementLevel(header=header, level=e.level))
         else:
             for pid, a in self.runner.step(frame.stamp, frame, views, speaking).items():
-                self._pub(pid, "addressee", Addressee).publish(Addressee(
+                self._pub(pid, "addressee_topic", Addressee).publish(Addressee(
                     header=header, person_id=pid, addressee=a.addressee,
                     probabilities=a.probabilities))
 
-    def _pub(self, pid: str, name: str, cls: type) -> rospy.Publisher:
-        return self._pubs_of(pid, ((name, cls),))[0]
+    def _pub(self, pid: str, key: str, cls: type) -> rospy.Publisher:
+        return self._pubs_of(pid, ((key, cls),))[0]
 
     def _pubs_of(self, pid: str, topics: tuple) -> list[rospy.Publisher]:
+        """The person's publishers, made on first use: ``topics`` pairs a key of
+        ``estimators.TOPICS`` (one of the node's ``OUTPUTS``) with the message class."""
         pubs = self._pubs.get(pid)
         if pubs is None:
-            base = f"{self.c.hri_ns.rstrip('/')}/persons/{pid}"
-            pubs = self._pubs[pid] = [rospy.Publisher(f"{base}/{n}", cls, queue_size=2)
-                                      for n, cls in topics]
+            assert all(key in OUTPUTS[self.c.model] for key, _ in topics), topics
+            pubs = self._pubs[pid] = [
+                rospy.Publisher(person_topic(self.topics, pid, key), cls, queue_size=2)
+                for key, cls in topics]
         return pubs
 
     def _drop_person(self, pid: str) -> None:

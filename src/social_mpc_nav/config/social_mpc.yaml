@@ -46,6 +46,12 @@ approach:
 planner:
   resolution_m: 0.1         # fast-marching grid cell (m), default 0.1
   cost_slowdown: 4.0        # speed field 1 / (1 + k proximity) near obstacles (1), default 4
+  people_slowdown: 0.0      # > 0: the path's speed field also slows by 1 / (1 + k F_soc) in the spaces
+                            # of people standing still and of groups (1 inside intimate space and
+                            # o-spaces), so that it goes around them where it can; 0: the static map
+                            # alone (1), default 0 (8 gave fewer o-space entries and less time in
+                            # intimate space but 0.74 success against 0.78: social_mpc_nav README)
+  people_sight_level: 0.3   # a waypoint's line of sight crosses no cell of F_soc above this (1), default 0.3
   waypoint_max_m: 3.0       # waypoints at most this far apart (m), default 3
   waypoint_reached_m: 0.4   # a waypoint closer than this is passed (m), default 0.4
   replan_period_s: 1.0      # replan the path and the approach pose this often (s), default 1
@@ -64,6 +70,9 @@ modes:
   release_level: 0.05       # ... as do (any mode) those whose personal space at the final pose
                             # exceeds this (1), default 0.05
   stuck_timeout_s: 15.0     # no 0.1 m of progress for this long: UNREACHABLE (s), default 15
+  patience_s: 5.0           # no progress for this long: everyone's space weakens to join_target_weight,
+                            # so the robot passes by (outside intimate space) rather than wait for the
+                            # watchdog; shorter than stuck_timeout_s (s), default 5
   memory_s: 5.0             # people out of view stay at their last pose this long; a target
                             # unseen this long is TARGET_LOST in FOLLOW; JOIN and GUIDE turn to
                             # look for it and lose it after 3x this (s), default 5

@@ -116,14 +116,16 @@ class PlannerParams:
 
     resolution_m: float = 0.1
     cost_slowdown: float = 4.0
+    people_slowdown: float = 0.0
+    people_sight_level: float = 0.3
     waypoint_max_m: float = 3.0
     waypoint_reached_m: float = 0.4
     replan_period_s: float = 1.0
 
     def __post_init__(self) -> None:
         _positive(self, "planner", ("resolution_m", "waypoint_max_m", "waypoint_reached_m",
-                                    "replan_period_s"))
-        _non_negative(self, "planner", ("cost_slowdown",))
+                                    "replan_period_s", "people_sight_level"))
+        _non_negative(self, "planner", ("cost_slowdown", "people_slowdown"))
 
 
 @dataclass(frozen=True)
@@ -143,6 +145,7 @@ class ModeParams:
     join_target_weight: float = 0.2
     release_level: float = 0.05
     stuck_timeout_s: float = 15.0
+    patience_s: float = 5.0  # no progress this long: everyone's space weakens (join_target_weight)
     memory_s: float = 5.0
     still_memory_s: float = 30.0  # people standing still when last seen: kept this long
     still_speed_mps: float = 0.15  # ... below this speed
@@ -159,6 +162,9 @@ class ModeParams:
         if self.still_memory_s < self.memory_s:
             raise ValueError(f"modes.still_memory_s: {self.still_memory_s!r} must be at least "
                              f"memory_s ({self.memory_s!r})")
+        if self.patience_s >= self.stuck_timeout_s:
+            raise ValueError(f"modes.patience_s: {self.patience_s!r} must be shorter than "
+                             f"stuck_timeout_s ({self.stuck_timeout_s!r})")
         if self.guide_slow_factor > 1.0:
             raise ValueError(f"modes.guide_slow_factor: {self.guide_slow_factor!r} "
                              "must be in (0, 1]")

@@ -3,9 +3,16 @@
 The static obstacles are inflated by the robot's radius; cells within ``radius`` of an obstacle
 cannot be crossed (except near the start, so that a robot parked close to a wall can leave).
 The speed field slows down near obstacles (``1 / (1 + cost_slowdown * proximity)``), so that the
-path keeps clear of walls. ``skfmm.travel_time`` gives the arrival time from the goal to every
+path keeps clear of walls, and, given a social layer (F_soc of the people standing still and of
+the groups, on the planner's grid: `planning_grid`), in people's spaces
+(``1 / (1 + people_slowdown * F_soc)``), so that it goes around someone standing in the way
+where a way around exists, and through their space only where none does (the robot then waits
+there, as it must). ``skfmm.travel_time`` gives the arrival time from the goal to every
 cell; the path from the robot follows its steepest descent; it is then cut into waypoints, each
 in line of sight of the previous one (the first of the robot) and at most ``waypoint_max_m`` apart.
+A line of sight keeps ``sight_radius_m`` (the MPC's obstacle margin) from obstacles, and crosses
+no cell whose F_soc reaches ``people_sight_level``: a shortcut grazing a door jamb or cutting
+through someone's space would lead the MPC into a place it refuses to go.
 
 Example:
     >>> import numpy as np
@@ -43,14 +50,17 @@ class Path:
     points: np.ndarray  # (K, 2) map coordinates from the robot to the goal
     waypoints: np.ndarray  # (M, 2) line-of-sight waypoints, the last one the goal
     length_m: float
+    sight: np.ndarray | None = None  # the planning grid's cells a line of sight may cross
 
 
 class GlobalPlanner:
     """Fast-marching planner on a static obstacle mask (True = occupied)."""
 
-    def __init__(self, params: PlannerParams, robot_radius_m: float):
+    def __init__(self, params: PlannerParams, robot_radius_m: float,
+                 sight_radius_m: float | None = None):
         self.params = params
         self.radius = robot_radius_m
+        self.sight_radius = robot_radius_m if sight_radius_m is None else sight_radius_m
         self._key = None
         self._cache: tuple[Grid, np.ndarray, np.ndarray] | None = None
 
@@ -69,6 +79,11 @@ class GlobalPlanner:
         self._key, self._cache = mask, (grid, coarse, dist)
         return self._cache
 
+    def planning_grid(self, mask: Grid) -> Grid:
+        """The grid the planner works on (``mask`` at ``resolution_m``): a social layer given to
+        `plan` has its shape and cells."""
+        return self._prepare(mask)[0]
+
     def check_goal(self, mask: Grid, goal_xy: tuple[float, float]) -> None:
         """Raise `PlanningError` (``invalid``) if the goal is off the map, in or too near an
         obstacle."""
@@ -84,8 +99,10 @@ class GlobalPlanner:
                 "invalid", f"{where} is {dist[r, c]:.2f} m from an "
                 f"obstacle, closer than the robot's radius {self.radius:.2f} m")
 
-    def plan(self, mask: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]) -> Path:
-        """The path from ``start_xy`` to ``goal_xy`` on ``mask`` (a boolean obstacle grid)."""
+    def plan(self, mask: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float],
+             social: np.ndarray | None = None) -> Path:
+        """The path from ``start_xy`` to ``goal_xy`` on ``mask`` (a boolean obstacle grid);
+        ``social``: F_soc on `planning_grid` (none: the static map alone)."""
         self.check_goal(mask, goal_xy)
         grid, coarse, dist = self._prepare(mask)
         res = grid.resolution_m
@@ -98,7 +115,15 @@ class GlobalPlanner:
         near_start = (rows - sr) ** 2 + (cols - sc) ** 2 <= (2.0 * self.radius / res + 1.5) ** 2
         passable = (dist >= self.radius) | (near_start & ~coarse)
         proximity = np.clip(1.0 - (dist - self.radius) / max(self.radius, res), 0.0, 1.0)
-        speed = 1.0 / (1.0 + self.params.cost_slowdown * proximity)
+        slowdown = self.params.cost_slowdown * proximity
+        sight = dist >= self.sight_radius
+        if social is not None:
+            if social.shape != coarse.shape:
+                raise ValueError(f"social layer of shape {social.shape}, the planning grid's "
+                                 f"is {coarse.shape}")
+            slowdown = slowdown + self.params.people_slowdown * social
+            sight &= social < self.params.people_sight_level
+        speed = 1.0 / (1.0 + slowdown)
         phi = np.hypot((cols - gc) * res, (rows - gr) * res) - 0.5 * res
         phi = np.ma.MaskedArray(phi, mask=~passable)
         try:
@@ -115,9 +140,9 @@ class GlobalPlanner:
         points = np.array([grid.cell_to_world(r, c) for r, c in cells])
         points[0] = start_xy
         points = np.vstack([points, goal_xy])
-        waypoints = self.waypoints(points, passable, grid)
+        waypoints = self.waypoints(points, sight, grid)
         length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
-        return Path(points, waypoints, length)
+        return Path(points, waypoints, length, sight)
 
     def waypoints(self, points: np.ndarray, passable: np.ndarray, grid: Grid) -> np.ndarray:
         """Cut the path: from the current waypoint, the farthest path point in line of sight and
@@ -138,14 +163,18 @@ class GlobalPlanner:
         return np.array(out) if out else points[-1:].copy()
 
     def next_waypoint(self, mask: Grid, waypoints: np.ndarray, index: int,
-                      robot_xy: tuple[float, float]) -> int:
+                      robot_xy: tuple[float, float], sight: np.ndarray | None = None) -> int:
         """The index of the waypoint to steer to from ``robot_xy``, given the current ``index``:
         the farthest one within ``waypoint_max_m`` and in line of sight (else ``index``), moved on
-        by one once the robot is within ``waypoint_reached_m`` of it (never past the goal)."""
+        by one once the robot is within ``waypoint_reached_m`` of it (never past the goal).
+        ``sight``: the plan's (`Path.sight`); default the static map's."""
         best = index
+        grid = self._prepare(mask)[0]
         for i in range(len(waypoints) - 1, index - 1, -1):
             if (math.hypot(*(waypoints[i] - robot_xy)) <= self.params.waypoint_max_m
-                    and self.visible(mask, robot_xy, tuple(waypoints[i]))):
+                    and (self.visible(mask, robot_xy, tuple(waypoints[i])) if sight is None
+                         else line_of_sight(sight, grid.world_to_cell(*robot_xy),
+                                            grid.world_to_cell(*waypoints[i])))):
                 best = i
                 break
         if (best < len(waypoints) - 1
@@ -154,9 +183,9 @@ class GlobalPlanner:
         return best
 
     def visible(self, mask: Grid, a_xy: tuple[float, float], b_xy: tuple[float, float]) -> bool:
-        """Whether the segment a-b keeps the robot's radius from every obstacle."""
+        """Whether the segment a-b keeps ``sight_radius_m`` from every obstacle."""
         grid, _, dist = self._prepare(mask)
-        return line_of_sight(dist >= self.radius, grid.world_to_cell(*a_xy),
+        return line_of_sight(dist >= self.sight_radius, grid.world_to_cell(*a_xy),
                              grid.world_to_cell(*b_xy))
 
 

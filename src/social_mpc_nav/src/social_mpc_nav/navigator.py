@@ -25,6 +25,11 @@ leave is still there); a target unseen for ``memory_s`` ends the goal with TARGE
 is published with the members in view only: it keeps every member seen in it within
 ``memory_s`` (a group of three seen two at a time is still joined as a group of three).
 
+Patience: after ``modes.patience_s`` without progress, everyone's space weakens for the MPC (as a
+JOIN target's does near the end), so that the robot passes someone standing past a doorway or in
+a narrow gap, outside their intimate space (the safety check), rather than wait in front of them
+until the progress watchdog gives up (``stuck_timeout_s``); progress restores the spaces.
+
 Safety: a step whose first predicted move would enter an obstacle margin deeper, or someone's
 intimate space, stops the forward motion; a speed from which the base could not stop short of an
 obstacle along its arc (two control periods of latency, then braking at its deceleration) is
@@ -169,7 +174,8 @@ class Navigator:
     def __init__(self, config: NavConfig, bounds: RobotBounds,
                  controller: LocalController | None = None):
         self.cfg, self.bounds = config, bounds
-        self.planner = GlobalPlanner(config.planner, bounds.radius_m)
+        self.planner = GlobalPlanner(config.planner, bounds.radius_m,
+                                     bounds.radius_m + config.mpc.inflation_m)
         self.controller = controller if controller is not None else MpcController(config, bounds)
         self.goal: Goal | None = None
         self.u_prev = np.zeros(2)
@@ -527,7 +533,8 @@ class Navigator:
         return math.hypot(ref[0] - obs.robot[0], ref[1] - obs.robot[1])
 
     def _plan(self, obs: Observation, goal_xy: tuple[float, float]) -> None:
-        self.path = self.planner.plan(obs.static_mask, obs.robot[:2], goal_xy)
+        self.path = self.planner.plan(obs.static_mask, obs.robot[:2], goal_xy,
+                                      self._social_layer(obs))
         self.wp_index = 0
         self.t_plan = obs.t_s
         self.plan_goal = tuple(goal_xy)
@@ -543,13 +550,15 @@ class Navigator:
             self._plan(obs, final[:2])
         wps = self.path.waypoints
         self.wp_index = self.planner.next_waypoint(obs.static_mask, wps, self.wp_index,
-                                                   robot_xy)
+                                                   robot_xy, self.path.sight)
         return float(wps[self.wp_index][0]), float(wps[self.wp_index][1])
 
     def _control_input(self, obs: Observation, waypoint: tuple[float, float],
                        final: tuple[float, float, float], use_heading: bool) -> ControlInput:
         """The local controller's question; released: see `_release_targets`."""
         released = self._release_targets(obs)
+        if obs.t_s - self.progress.t_s > self.cfg.modes.patience_s:
+            released |= set(obs.people)  # waited long enough: pass by, outside intimate space
         groups = frozenset({self.goal.target_id} if self.goal.target == Target.GROUP and released
                            else ())
         return ControlInput(obs.t_s, tuple(obs.robot), tuple(self.u_prev), waypoint, final,
@@ -565,6 +574,12 @@ class Navigator:
         if final is None or goal.mode == Mode.FOLLOW or math.hypot(
                 final[0] - obs.robot[0], final[1] - obs.robot[1]) > self.cfg.modes.join_release_m:
             return set()
+        return self._at_the_end(obs, final)
+
+    def _at_the_end(self, obs: Observation, final: tuple[float, ...]) -> set[str]:
+        """The JOIN target (person or group members) and the people whose personal space at
+        ``final`` exceeds ``release_level``."""
+        goal = self.goal
         none = social.pack_groups([], 1)
         out = {pid for pid, p in obs.people.items()
                if social.social_cost(np, np.array([final[0]]), np.array([final[1]]),
@@ -574,6 +589,36 @@ class Navigator:
             out |= ({goal.target_id} if goal.target == Target.PERSON
                     else set(obs.groups.get(goal.target_id, ())))
         return out
+
+    def _social_layer(self, obs: Observation) -> np.ndarray | None:
+        """F_soc for the global path (`GlobalPlanner.plan`): the spaces of the people standing
+        still and of the groups, but of none that the goal is at (`_at_the_end`); 1 inside the
+        disks the safety check keeps the robot out of (intimate space, o-space). Walkers are
+        left to the MPC: their spaces move faster than the path is replanned."""
+        cfg = self.cfg
+        if cfg.planner.people_slowdown <= 0.0 or self.goal.mode == Mode.FOLLOW:
+            return None
+        end = self._at_the_end(obs, self.final or self.goal.pose)
+        still = [p for pid, p in obs.people.items() if pid not in end
+                 and math.hypot(p.vx, p.vy) < cfg.modes.still_speed_mps]
+        groups = [g for g in self._all_groups(obs) if not end & set(g.members)]
+        if not still and not groups:
+            return None
+        grid = self.planner.planning_grid(obs.static_mask)
+        layer = social.social_grid(
+            social.pack_people(still, max(len(still), 1), cfg.social.sitting_scale),
+            social.pack_groups(groups, max(len(groups), 1), cfg.social.group_sigma_scale),
+            cfg.social, grid.origin_x, grid.origin_y, grid.resolution_m, grid.data.shape)
+        h, w = grid.data.shape
+        xs = grid.origin_x + (np.arange(w) + 0.5) * grid.resolution_m
+        ys = grid.origin_y + (np.arange(h) + 0.5) * grid.resolution_m
+        r = self.bounds.radius_m
+        disks = [(p.x, p.y, cfg.modes.intimate_radius_m + r) for p in still]
+        disks += [(g.cx, g.cy, g.radius_m + r) for g in groups]
+        for cx, cy, reach in disks:
+            inside = (xs[None, :] - cx) ** 2 + (ys[:, None] - cy) ** 2 < reach ** 2
+            layer[inside] = np.maximum(layer[inside], 1.0)
+        return layer
 
     def _guide_limit(self, obs: Observation, v: float) -> float:
         """GUIDE: slower when the person has fallen behind (farther from the goal than the robot)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from social_mpc_nav.approach import approach_pose
 from social_mpc_nav.global_path import GlobalPlanner, PlanningError
+from social_mpc_nav.grid import line_of_sight
 from social_mpc_nav.social import (
     GroupState,
     PersonState,
@@ -15,6 +16,7 @@ from social_mpc_nav.social import (
     pack_groups,
     pack_people,
     social_cost,
+    social_grid,
 )
 
 from social_mpc_nav.config import PlannerParams
@@ -108,3 +110,50 @@ def test_path_across_the_waiting_room(room_maps, bounds, waiting_room):
     grid, coarse, dist = planner._prepare(mask)
     for x, y in path.points[5:-1]:
         assert dist[grid.world_to_cell(x, y)] >= bounds.radius_m - 1e-9
+
+
+def _segment_clearance(planner, mask, a, b) -> float:
+    """The least distance to an obstacle along the segment a-b (the planner's grid)."""
+    grid, _, dist = planner._prepare(mask)
+    n = max(int(math.dist(a, b) / 0.02), 1)
+    return min(dist[grid.world_to_cell(a[0] + (b[0] - a[0]) * k / n, a[1] + (b[1] - a[1]) * k / n)]
+               for k in range(n + 1))
+
+
+def test_waypoint_shortcuts_keep_the_sight_radius_from_a_door_jamb(box_world, bounds, config):
+    # a wall at x = 0 with a 1.0 m doorway; start and goal diagonally across it
+    mask = box_world(blocks=((-0.05, -3.0, 0.05, -0.3), (-0.05, 0.7, 0.05, 3.0)))
+    start, goal = (-2.5, 2.0), (2.5, -2.0)
+    margin = bounds.radius_m + config.mpc.inflation_m
+    plain = GlobalPlanner(PlannerParams(), bounds.radius_m)
+    wary = GlobalPlanner(PlannerParams(), bounds.radius_m, sight_radius_m=margin)
+
+    def least(planner):
+        path = planner.plan(mask, start, goal)
+        points = [start, *map(tuple, path.waypoints)]
+        pairs = zip(points, points[1:], strict=False)
+        return min(_segment_clearance(planner, mask, a, b) for a, b in pairs)
+
+    assert least(plain) < margin - 0.05  # the shortcut grazes a jamb
+    assert least(wary) >= margin - 0.1 - 1e-9  # within a cell of the MPC's margin
+
+
+def test_a_social_layer_takes_the_path_around_someone_standing_on_it(box_world, bounds, config):
+    mask = box_world(10.0, 8.0)
+    person = PersonState(0.0, 0.0, math.pi, id="p")  # on the straight line, facing the start
+    planner = GlobalPlanner(PlannerParams(people_slowdown=8.0), bounds.radius_m)
+    grid = planner.planning_grid(mask)
+    layer = social_grid(pack_people([person], 1), pack_groups([], 1), config.social,
+                        grid.origin_x, grid.origin_y, grid.resolution_m, grid.data.shape)
+    start, goal = (-3.0, 0.0), (3.0, 0.0)
+
+    def closest(path):
+        return min(math.hypot(x, y) for x, y in path.points)
+
+    assert closest(planner.plan(mask, start, goal)) < 0.2
+    around = planner.plan(mask, start, goal, layer)
+    assert closest(around) > bounds.radius_m + config.modes.intimate_radius_m
+    for a, b in zip([start, *map(tuple, around.waypoints)], around.waypoints, strict=False):
+        assert line_of_sight(around.sight, grid.world_to_cell(*a), grid.world_to_cell(*b))
+    with pytest.raises(ValueError, match="shape"):
+        planner.plan(mask, start, goal, layer[:-1])

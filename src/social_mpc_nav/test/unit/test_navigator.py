@@ -3,9 +3,11 @@ people leaving the camera's view (memory), someone walking up to the robot, GUID
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
+from social_mpc_nav.config import ModeParams, PlannerParams
 from social_mpc_nav.grid import Grid, obstacle_cost
 from social_mpc_nav.navigator import (
     Goal,
@@ -293,3 +295,60 @@ def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_a_wall
     assert nav._safety(graze, v, 0.0) < v
     wide = Observation(0.0, (0.5, 0.6, 0.0), {}, {}, end, end_cost)
     assert nav._safety(wide, v, 0.0) == v
+
+
+def test_after_patience_s_the_robot_passes_someone_standing_past_a_doorway(config, bounds,
+                                                                           box_world):
+    """Campaign episodes 20094 and 20117: someone stands a metre past the doorway, facing it. The
+    MPC's social cost holds the robot in front of the door until the watchdog gives up; after
+    ``patience_s`` without progress the spaces weaken and the robot passes, outside their
+    intimate space (the safety check)."""
+    mask = box_world(10.0, 8.0, blocks=((-0.05, -4.0, 0.05, -0.7), (-0.05, 0.7, 0.05, 4.0)))
+    cost = Grid(obstacle_cost(mask.data, mask.resolution_m,
+                              bounds.radius_m + config.mpc.inflation_m),
+                mask.origin_x, mask.origin_y, mask.resolution_m)
+    person = PersonState(1.0, 0.0, math.pi, id="p")
+    goal = Goal(Target.POSE, Mode.GO_TO, pose=(3.0, -1.0, 0.0))
+
+    def run(cfg):
+        return run_navigator(Navigator(cfg, bounds), (-3.0, 0.0, 0.0), goal,
+                             lambda t, pose: Observation(t, pose, {"p": person}, {}, mask, cost),
+                             400, DT)
+
+    out, trace = run(config)
+    assert out is not None and out.status == Status.SUCCEEDED, out
+    assert closest(trace, person) - bounds.radius_m >= config.modes.intimate_radius_m
+    patient = dataclasses.replace(config, modes=dataclasses.replace(config.modes,
+                                                                    patience_s=14.9))
+    out, _ = run(patient)
+    assert out is not None and out.status == Status.UNREACHABLE, out
+
+
+def test_the_social_layer_leaves_out_walkers_and_the_person_at_the_goal(config, bounds, hall):
+    cfg = dataclasses.replace(config, planner=dataclasses.replace(config.planner,
+                                                                  people_slowdown=8.0))
+    nav = Navigator(cfg, bounds)
+    standing = PersonState(0.0, 0.0, 0.0, id="s")
+    walker = PersonState(0.0, 2.0, 0.0, vx=1.0, id="w")
+    host = PersonState(3.0, -1.0, math.pi, id="h")  # the goal is 1 m in front of them
+    obs = Observation(0.0, (-3.0, 0.0, 0.0), {p.id: p for p in (standing, walker, host)}, {},
+                      *hall)
+    assert nav.start(Goal(Target.POSE, Mode.GO_TO, pose=(2.0, -1.0, 0.0)), obs) is None
+    layer = nav._social_layer(obs)
+    grid = nav.planner.planning_grid(hall[0])
+    at = lambda x, y: layer[grid.world_to_cell(x, y)]  # noqa: E731
+    assert at(0.0, 0.0) == pytest.approx(1.0)  # inside the standing person's intimate disk
+    assert at(0.9, 0.0) > 0.1  # in front of them
+    assert at(0.0, 2.0) < 0.01 and at(2.5, -1.0) < 0.01  # the walker's and the host's places
+    off = Navigator(config, bounds)
+    assert off.start(Goal(Target.POSE, Mode.GO_TO, pose=(2.0, -1.0, 0.0)), obs) is None
+    assert off._social_layer(obs) is None  # people_slowdown 0: the static map alone
+
+
+def test_bad_patience_and_planner_params_are_rejected():
+    with pytest.raises(ValueError, match="modes.patience_s: 15.0 must be shorter"):
+        ModeParams(patience_s=15.0)
+    with pytest.raises(ValueError, match="planner.people_slowdown"):
+        PlannerParams(people_slowdown=-1.0)
+    with pytest.raises(ValueError, match="planner.people_sight_level"):
+        PlannerParams(people_sight_level=0.0)

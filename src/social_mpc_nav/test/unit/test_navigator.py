@@ -7,7 +7,6 @@ import dataclasses
 import math
 
 import pytest
-from social_mpc_nav.config import ModeParams, PlannerParams
 from social_mpc_nav.grid import Grid, obstacle_cost
 from social_mpc_nav.navigator import (
     Goal,
@@ -20,6 +19,8 @@ from social_mpc_nav.navigator import (
 )
 from social_mpc_nav.sim_direct import run_navigator
 from social_mpc_nav.social import PersonState
+
+from social_mpc_nav.config import ModeParams, PlannerParams
 
 DT = 0.1
 

@@ -111,12 +111,8 @@ class LearnedPerception:
         self, pid: str, t: float, action: str, probabilities: Sequence[float], person_id: str = ""
     ) -> bool:
         """The willingness network's output for ``pid``; False when dropped (``pid`` untracked)."""
-        ps, why = _probabilities(probabilities, WILLINGNESS_ACTIONS)
-        why = _named(pid, person_id, "willingness") or why
-        if not why and action not in WILLINGNESS_ACTIONS:
-            why = f"unknown action {action!r}"
-        return self._put(pid, "willingness", _Output(
-            t, {} if why else {"action": action, "probabilities": ps}, why))
+        return self._put_choice(pid, t, "willingness", "action", action, probabilities,
+                                WILLINGNESS_ACTIONS, person_id)
 
     def put_engagement_value(self, pid: str, t: float, value: float) -> bool:
         """The engagement network's value (0..1) for ``pid``."""
@@ -135,20 +131,23 @@ class LearnedPerception:
         return self._put(pid, "engagement_level", _Output(t, {"level": name}))
 
     def put_addressee(
-        self,
-        pid: str,
-        t: float,
-        addressee: str,
-        probabilities: Sequence[float],
+        self, pid: str, t: float, addressee: str, probabilities: Sequence[float],
         person_id: str = "",
     ) -> bool:
         """The addressee network's output for ``pid`` (published while ``pid`` speaks)."""
-        ps, why = _probabilities(probabilities, ADDRESSEE_CLASSES)
-        why = _named(pid, person_id, "addressee") or why
-        if not why and addressee not in ADDRESSEE_CLASSES:
-            why = f"unknown addressee {addressee!r}"
-        return self._put(pid, "addressee", _Output(
-            t, {} if why else {"addressee": addressee, "probabilities": ps}, why))
+        return self._put_choice(pid, t, "addressee", "addressee", addressee, probabilities,
+                                ADDRESSEE_CLASSES, person_id)
+
+    def _put_choice(self, pid: str, t: float, kind: str, key: str, choice: str,
+                    probabilities: Sequence[float], classes: Sequence[str],
+                    person_id: str) -> bool:
+        """A classifier's output: its choice among ``classes`` and their probabilities."""
+        ps, why = _probabilities(probabilities, classes)
+        why = _named(pid, person_id, kind) or why
+        if not why and choice not in classes:
+            why = f"unknown {key} {choice!r}"
+        return self._put(pid, kind, _Output(
+            t, {} if why else {key: choice, "probabilities": ps}, why))
 
     def _put(self, pid: str, kind: str, out: _Output) -> bool:
         with self._lock:

@@ -301,10 +301,12 @@ class BehaviourController:
             if entry is not None:
                 entry[2](self._outcome(kind, gh, request.request_id))
 
-        with self._lock:
+        with self._lock:  # the transition callback waits for it: the goal is stored first
             gh = self._clients[kind].send_goal(goal, transition_cb=transition)
-            if gh.get_comm_state() != actionlib.CommState.DONE:
-                self._goals[request.request_id] = (kind, gh, done)
+            # stored even if already DONE: a server that ends the goal at once (the robot stands
+            # at the person already) has its result in before send_goal returns, and the
+            # callback, waiting for the lock, pops the goal; not stored, its outcome was lost
+            self._goals[request.request_id] = (kind, gh, done)
 
     def cancel(self, request_id: str) -> None:
         with self._lock:

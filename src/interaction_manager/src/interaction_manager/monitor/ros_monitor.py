@@ -110,13 +110,18 @@ def _status_dict(s) -> dict:  # noqa: ANN001 - spring_nvb_msgs/PlanStatus
 
 
 def learned_topics() -> tuple[dict[str, str] | None, str]:
-    """social_perception's output topics, named where its learned estimators read them
-    (``ros_estimators.read_topics``: one source), or (None, why) without social_perception."""
+    """social_perception's output topics by key, with ``<id>`` for the person, named where its
+    learned estimators read them (``ros_estimators.read_topics``, ``estimators.person_topic``:
+    one source), or (None, why) without social_perception."""
     try:
+        from social_perception.estimators import person_topic
         from social_perception.ros_estimators import read_topics
     except ImportError as err:  # the package is optional: the page says why nothing shows
         return None, f"social_perception is not installed ({err})"
-    return read_topics(), ""
+    topics = read_topics()
+    return {key: person_topic(topics, "<id>", key) for key in (
+        "willingness_topic", "engagement_value_topic", "engagement_level_topic",
+        "addressee_topic")}, ""
 
 
 def _task_dict(t) -> dict:  # noqa: ANN001 - spring_nvb_msgs/TaskState
@@ -177,13 +182,9 @@ class MonitorNode:
             rospy.logwarn(f"monitor: no learned perception view: {why}")
             self.state.set("perception", unavailable_view(why, config.perception_stale_after_s))
         else:
-            t = self.learned_topics
             self.perception = LearnedPerception(
                 config.perception_stale_after_s,
-                source=f"{t['hri_ns'].rstrip('/')}/persons/<id>/{{{t['willingness_topic']}, "
-                f"{t['engagement_value_topic']}, {t['engagement_level_topic']}, "
-                f"{t['addressee_topic']}}}",
-            )
+                source=", ".join(self.learned_topics.values()))
         self.claims: ClaimsListener | None = None
         try:
             self.claims = ClaimsListener(on_change=self._publish_ownership)
@@ -417,21 +418,16 @@ class MonitorNode:
         for pid in [p for p in self._perception_subs if p not in tracked]:
             self._drop_perception(pid)
         self.perception.track(tracked)
-        t = self.learned_topics
+        inputs = {"willingness_topic": (Willingness, self._on_willingness),
+                  "engagement_value_topic": (Float32, self._on_engagement_value),
+                  "engagement_level_topic": (EngagementLevel, self._on_engagement_level),
+                  "addressee_topic": (Addressee, self._on_addressee)}
         for pid in tracked:
-            if pid in self._perception_subs:
-                continue
-            base = f"{t['hri_ns'].rstrip('/')}/persons/{pid}"
-            self._perception_subs[pid] = [
-                rospy.Subscriber(f"{base}/{t['willingness_topic']}", Willingness,
-                                 self._on_willingness, callback_args=pid, queue_size=2),
-                rospy.Subscriber(f"{base}/{t['engagement_value_topic']}", Float32,
-                                 self._on_engagement_value, callback_args=pid, queue_size=2),
-                rospy.Subscriber(f"{base}/{t['engagement_level_topic']}", EngagementLevel,
-                                 self._on_engagement_level, callback_args=pid, queue_size=2),
-                rospy.Subscriber(f"{base}/{t['addressee_topic']}", Addressee,
-                                 self._on_addressee, callback_args=pid, queue_size=2),
-            ]
+            if pid not in self._perception_subs:
+                self._perception_subs[pid] = [
+                    rospy.Subscriber(self.learned_topics[key].replace("<id>", pid), cls, on,
+                                     callback_args=pid, queue_size=2)
+                    for key, (cls, on) in inputs.items()]
 
     def _drop_perception(self, pid: str) -> None:
         for sub in self._perception_subs.pop(pid, []):

@@ -340,10 +340,9 @@ class BehaviourController:
         away (their goal handles would never finish), and those whose result is lost.
 
         A result published before this client's result subscription is connected never comes
-        (actionlib's known race: a manager that has just (re)started sends a goal the server
-        finishes at once, as when the robot already stands at the person). The server's status
-        still says how the goal ended; after ``result_grace_s`` in that state the goal ends with
-        it."""
+        (actionlib's connection race). The server's status still says how the goal ended; after
+        ``result_grace_s`` in that state the goal ends with it. (The kill test's restarted
+        manager, first blamed on this race, lost its outcome in `start`, since fixed.)"""
         if now - self._polled_at < 1.0:
             return
         self._polled_at = now
@@ -356,10 +355,9 @@ class BehaviourController:
             waiting = {rid for rid, e in self._goals.items()
                        if e[1].get_comm_state() == actionlib.CommState.WAITING_FOR_RESULT}
             self._result_wait = {rid: self._result_wait.get(rid, now) for rid in waiting}
+            # the next poll rebuilds _result_wait from the goals still waiting
             no_result = [(rid, self._goals.pop(rid)) for rid, since in self._result_wait.items()
                          if now - since >= self.config.result_grace_s]
-            for rid, _ in no_result:
-                del self._result_wait[rid]
         for _, (kind, _, done) in lost:
             done(ActionOutcome("failed", f"the {kind} server {self._servers[kind]} went away"))
         for rid, (kind, gh, done) in no_result:

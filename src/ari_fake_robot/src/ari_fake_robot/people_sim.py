@@ -43,6 +43,7 @@ from ari_fake_robot.people_params import PeopleSimParams
 STATIC, WALK, GATHER = 0, 1, 2
 EVENT_TYPES = ("arrive", "leave", "say", "walk_to", "join_group", "look_at_robot", "wave", "point")
 GESTURES = ("none", "wave", "point")  # PersonState.gesture; index = the gesture array's value
+_POSTURES = {int(p): p for p in Posture}  # Posture(code), without the enum call's cost
 
 
 @dataclass(frozen=True)
@@ -454,9 +455,6 @@ class PeopleSimulation:
         self.yaw = wrap_angle(self.yaw + np.clip(err, -max_turn, max_turn))
 
     # views ----------------------------------------------------------------------------------
-    def _group_of(self, i: int) -> str | None:
-        return self.group_ids[self.group[i]] if self.group[i] >= 0 else None
-
     def _gesture_of(self, i: int) -> tuple[str, tuple[float, float] | None]:
         if self.gesture_until[i] <= self.t_s:
             return "none", None
@@ -465,15 +463,20 @@ class PeopleSimulation:
         return kind, target
 
     def ground_truth(self) -> list[PersonState]:
-        """Present people, in world order."""
-        return [PersonState(id=self.ids[i], x=float(self.pos[i, 0]), y=float(self.pos[i, 1]),
-                            yaw=float(self.yaw[i]), vx=float(self.vel[i, 0]),
-                            vy=float(self.vel[i, 1]), posture=Posture(int(self.posture[i])),
-                            group_id=self._group_of(i),
-                            speaking=bool(self.speaking_until[i] > self.t_s),
-                            gesture=gesture, gesture_target=target)
-                for i in np.flatnonzero(self.present)
-                for gesture, target in [self._gesture_of(i)]]
+        """Present people, in world order (the arrays read once, as Python values)."""
+        pos, vel, yaw = self.pos.tolist(), self.vel.tolist(), self.yaw.tolist()
+        posture, group = self.posture.tolist(), self.group.tolist()
+        speaking = (self.speaking_until > self.t_s).tolist()
+        gesturing = (self.gesture_until > self.t_s).tolist()
+        out = []
+        for i in np.flatnonzero(self.present).tolist():
+            gesture, target = self._gesture_of(i) if gesturing[i] else ("none", None)
+            out.append(PersonState(id=self.ids[i], x=pos[i][0], y=pos[i][1], yaw=yaw[i],
+                                   vx=vel[i][0], vy=vel[i][1], posture=_POSTURES[posture[i]],
+                                   group_id=self.group_ids[group[i]] if group[i] >= 0 else None,
+                                   speaking=speaking[i], gesture=gesture,
+                                   gesture_target=target))
+        return out
 
     def positions_and_radii(self) -> tuple[np.ndarray, np.ndarray]:
         """((N, 2) positions, (N,) radii) of the present people, in ground_truth() order."""

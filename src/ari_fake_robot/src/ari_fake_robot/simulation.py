@@ -267,19 +267,29 @@ class Simulation:
         """
         if self.people is None or self.perception is None:
             return []
+        self._step_people(t_world_s, dt_s, t_perception_s, robot_xy, camera_pose)
+        return self.perceived
+
+    def _step_people(self, t_world_s: float, dt_s: float, t_perception_s: float,
+                     robot_xy: Sequence[float] | None, camera_pose: Sequence[float] | None
+                     ) -> list[PersonState]:
+        """`step_people` (people and perception present); returns the people's new truth."""
         robot = self.base.pose[:2] if robot_xy is None else robot_xy
         camera = self.camera_pose() if camera_pose is None else camera_pose
         self.people.step(t_world_s, dt_s, robot, self.base_config.radius_m)
-        self.perceived = self.perception.observe(t_perception_s, camera,
-                                                 self.people.ground_truth())
-        return self.perceived
+        states = self.people.ground_truth()
+        self.perceived = self.perception.observe(t_perception_s, camera, states)
+        return states
 
     def sync_people(self) -> None:
         """The people's current discs become the base's obstacles (and the local grid's)."""
         if self.people is None:
             return
+        self._sync_people(self.people.ground_truth())
+
+    def _sync_people(self, states: list[PersonState]) -> None:
+        """`sync_people` with the people's ground truth as it is now (``states``)."""
         xy, radii = self.people.positions_and_radii()
-        states = self.people.ground_truth()
         self.base.set_people(xy, radii, [p.id for p in states])
         self._synced = (states, xy, radii)
         self._track_closest()
@@ -353,14 +363,20 @@ class Simulation:
         collisions, dt = self.advance_robot(self.t_s + dt_s)
         self.step_eyes(dt, look_at_map)
         camera = self.camera_pose()
-        self.step_people(self.t_s, dt, self.t_s, camera_pose=camera)
-        self.sync_people()
-        return self.observe(collisions, grid, camera)
+        states = []  # the people's truth, read once for perception, the base and the result
+        if self.people is not None and self.perception is not None:
+            states = self._step_people(self.t_s, dt, self.t_s, None, camera)
+            self._sync_people(states)
+        return self._observation(collisions, grid, camera, list(states))
 
     def observe(self, collisions: Sequence[Collision] = (), grid: bool = True,
                 camera_pose: Pose | None = None) -> SimObservation:
         """The current state as plain values (see `SimObservation`)."""
         people = self.people.ground_truth() if self.people is not None else []
+        return self._observation(collisions, grid, camera_pose, people)
+
+    def _observation(self, collisions: Sequence[Collision], grid: bool,
+                     camera_pose: Pose | None, people: list[PersonState]) -> SimObservation:
         return SimObservation(
             t_s=self.t_s, pose_map=self.base.pose, pose_odom=self.base.odom_pose,
             velocity=self.base.velocity, joints=self.joint_positions(),

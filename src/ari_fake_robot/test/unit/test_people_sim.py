@@ -311,3 +311,52 @@ def test_shipped_people_yaml_holds_the_documented_defaults():
     import yaml
     path = pathlib.Path(__file__).resolve().parents[2] / "config" / "people.yaml"
     assert PeopleConfig.from_params(yaml.safe_load(path.read_text())) == PeopleConfig()
+
+
+def reference_ground_truth(sim):
+    """`PeopleSimulation.ground_truth` as first written: element by element from the arrays."""
+    from ari_fake_robot.people_sim import GESTURES, PersonState
+
+    out = []
+    for i in np.flatnonzero(sim.present):
+        gesture, target = "none", None
+        if sim.gesture_until[i] > sim.t_s:
+            gesture = GESTURES[sim.gesture[i]]
+            if gesture == "point":
+                target = tuple(float(v) for v in sim.gesture_target[i])
+        out.append(PersonState(
+            id=sim.ids[i], x=float(sim.pos[i, 0]), y=float(sim.pos[i, 1]),
+            yaw=float(sim.yaw[i]), vx=float(sim.vel[i, 0]), vy=float(sim.vel[i, 1]),
+            posture=Posture(int(sim.posture[i])),
+            group_id=sim.group_ids[sim.group[i]] if sim.group[i] >= 0 else None,
+            speaking=bool(sim.speaking_until[i] > sim.t_s), gesture=gesture,
+            gesture_target=target))
+    return out
+
+
+def test_ground_truth_equals_the_element_by_element_reference():
+    world = make_world(
+        [{"id": "a", "pose": [0, 0, 0]}, {"id": "b", "pose": [1.2, 0, math.pi]},
+         {"id": "n", "pose": [-3, 3, 0], "present": False},
+         {"id": "s", "pose": [3, 3, 0], "posture": "sitting"},
+         {"id": "w", "pose": [-4, -2, 0], "motion": {
+             "type": "waypoints", "waypoints": [[4, -2], [-4, -2]], "loop": True}}],
+        groups=[{"id": "g", "members": ["a", "b"]}],
+        events=[{"t": 0.5, "type": "arrive", "person": "n"},
+                {"t": 0.6, "type": "say", "person": "a", "text": "Hello robot!"},
+                {"t": 0.7, "type": "wave", "person": "b", "duration_s": 0.5},
+                {"t": 0.8, "type": "point", "person": "s", "goal": [2.0, 3.0]},
+                {"t": 1.0, "type": "join_group", "person": "n", "group": "g"},
+                {"t": 1.2, "type": "leave", "person": "a"}])
+    sim = sim_of(world)
+    seen = set()
+
+    def check(s):
+        got = s.ground_truth()
+        assert got == reference_ground_truth(s)
+        assert all(type(v) is float for p in got for v in (p.x, p.y, p.yaw, p.vx, p.vy))
+        seen.update((p.gesture, p.speaking, p.group_id, p.posture) for p in got)
+    check(sim)
+    run(sim, 3.0, robot_xy=(0.5, -1.0), robot_r=0.3, record=check)
+    assert {"wave", "point", "none"} <= {g for g, *_ in seen}
+    assert True in {sp for _, sp, *_ in seen} and "g" in {gid for *_, gid, _ in seen}

@@ -203,3 +203,25 @@ def test_without_people(model, limits, waiting_room):
     obs = sim.step(0.2, 0.0, DT)
     assert obs.people == [] and obs.perceived == []
     assert np.all(sim.base.people_discs[1] == 0)
+
+
+def test_step_equals_its_parts_called_one_by_one(model, limits, waiting_room):
+    """`step` reads the people's truth once for perception, the base and its result: the same
+    observations, collisions, closest approaches and grids as the public parts in its order."""
+    a = make(model, limits, waiting_room, seed=5, **NOISY)
+    b = make(model, limits, waiting_room, seed=5, **NOISY)
+    for k in range(80):
+        v, w = 0.5, 0.8 * math.sin(0.07 * k)
+        got = a.step(v, w, DT, grid=k % 10 == 0)
+        b.base.command(b.t_s, v, w)
+        collisions, dt = b.advance_robot(b.t_s + DT)
+        b.step_eyes(dt, None)
+        camera = b.camera_pose()
+        b.step_people(b.t_s, dt, b.t_s, camera_pose=camera)
+        b.sync_people()
+        want = b.observe(collisions, k % 10 == 0, camera)
+        for f in dataclasses.fields(want):
+            x, y = getattr(got, f.name), getattr(want, f.name)
+            assert (np.array_equal(x, y) if isinstance(y, np.ndarray) else x == y), f.name
+        assert a.closest.per_person() == b.closest.per_person()
+        assert a.ground_truth() == b.ground_truth()

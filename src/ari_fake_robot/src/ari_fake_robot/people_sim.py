@@ -72,6 +72,12 @@ class Utterance:
     t_s: float
 
 
+def _norm(x: np.ndarray, keepdims: bool = False) -> np.ndarray:
+    """``np.linalg.norm(x, axis=-1)`` of a float array, its very arithmetic (sqrt of the
+    summed squares), without its argument handling (a few microseconds a call)."""
+    return np.sqrt(np.add.reduce(x * x, axis=-1, keepdims=keepdims))
+
+
 class ObstacleField:
     """Distance (m) to the nearest wall/furniture cell and its outward direction, on a grid."""
 
@@ -87,6 +93,8 @@ class ObstacleField:
         finite = np.where(np.isfinite(dist), dist, 0.0)
         gy, gx = np.gradient(finite, res_m)
         self.grad = np.stack([gx, gy], axis=-1)
+        n = _norm(self.grad, keepdims=True)  # the unit directions per cell, as `query` gives them
+        self._unit = np.divide(self.grad, n, out=np.zeros_like(self.grad), where=n > 1e-9)
 
     @classmethod
     def from_world(cls, world: Any, res_m: float) -> ObstacleField:
@@ -99,10 +107,7 @@ class ObstacleField:
         ij = np.floor((xy - self.origin) / self.res).astype(int)
         col = np.clip(ij[:, 0], 0, w - 1)
         row = np.clip(ij[:, 1], 0, h - 1)
-        d = self.dist[row, col]
-        g = self.grad[row, col]
-        n = np.linalg.norm(g, axis=1, keepdims=True)
-        return d, np.divide(g, n, out=np.zeros_like(g), where=n > 1e-9)
+        return self.dist[row, col], self._unit[row, col]
 
 
 class PeopleSimulation:
@@ -353,7 +358,7 @@ class PeopleSimulation:
             self.vel[idx] = 0.0
             return
         to_goal = self.goal[idx] - pos
-        dist = np.linalg.norm(to_goal, axis=1)
+        dist = _norm(to_goal)
         e = np.divide(to_goal, dist[:, None], out=np.zeros_like(to_goal),
                       where=dist[:, None] > 1e-9)
         last_leg = np.array([self.mode[i] == GATHER or self._is_last_leg(i) for i in idx])
@@ -361,7 +366,7 @@ class PeopleSimulation:
         force = (e * v0[:, None] - vel) / p.relaxation_time_s
         # person-person repulsion, anisotropic
         diff = pos[:, None, :] - pos[None, :, :]
-        d = np.linalg.norm(diff, axis=2)
+        d = _norm(diff)
         np.fill_diagonal(d, np.inf)
         n_ij = diff / np.where(np.isfinite(d), np.maximum(d, 1e-6), np.inf)[:, :, None]
         cos_phi = -np.einsum("ijk,ik->ij", n_ij, e)
@@ -375,41 +380,41 @@ class PeopleSimulation:
         force += (mag[:, :, None] * n_ij).sum(axis=1)
         # whatever is met head-on is passed on the right (breaks symmetric deadlocks)
         right = np.stack([e[:, 1], -e[:, 0]], axis=1)
-        head_on = (mag * np.clip(cos_phi, 0.0, None)).sum(axis=1)
+        head_on = (mag * np.maximum(cos_phi, 0.0)).sum(axis=1)
         # walls and furniture
         d_o, n_o = self.field.query(pos)
         f_o = p.obstacle_repulsion_mps2 * np.exp((rad - d_o) / p.obstacle_repulsion_range_m)
         f_o = np.where(d_o < p.interaction_range_m, f_o, 0.0)
         force += f_o[:, None] * n_o
-        head_on = head_on + f_o * np.clip(-(n_o * e).sum(axis=1), 0.0, None)
+        head_on = head_on + f_o * np.maximum(-(n_o * e).sum(axis=1), 0.0)
         # the robot
         if robot is not None:
             rel = pos - robot
-            d_r = np.linalg.norm(rel, axis=1)
+            d_r = _norm(rel)
             n_r = rel / np.maximum(d_r, 1e-6)[:, None]
             f_r = p.robot_repulsion_mps2 * np.exp((rad + robot_r - d_r) / p.robot_repulsion_range_m)
             f_r = np.where(d_r < p.interaction_range_m, f_r, 0.0)
             force += f_r[:, None] * n_r
-            head_on = head_on + f_r * np.clip(-(n_r * e).sum(axis=1), 0.0, None)
+            head_on = head_on + f_r * np.maximum(-(n_r * e).sum(axis=1), 0.0)
         force += p.pass_right_bias * head_on[:, None] * right
         # scripted walkers that do not avoid: straight at their speed
         straight = ~self.avoid[idx]
         new_vel = np.where(straight[:, None], e * v0[:, None], vel + force * dt)
         vmax = p.max_speed_factor * self.speed[idx]
-        speed = np.linalg.norm(new_vel, axis=1)
+        speed = _norm(new_vel)
         new_vel *= np.minimum(1.0, vmax / np.maximum(speed, 1e-9))[:, None]
         new_vel[~moving] = 0.0
         new_pos = pos + new_vel * dt
         # hard limits: nobody walks into a wall or into the robot
         d_new, _ = self.field.query(new_pos)
         blocked = (d_new < 0.5 * rad) & (d_new < d_o)
-        gap_new = np.linalg.norm(new_pos[:, None, :] - new_pos[None, :, :], axis=2)
+        gap_new = _norm(new_pos[:, None, :] - new_pos[None, :, :])
         np.fill_diagonal(gap_new, np.inf)
         touch = rad[:, None] + rad[None, :]
         blocked |= ((gap_new < touch) & (gap_new < d)).any(axis=1)
         if robot is not None:
-            d_rn = np.linalg.norm(new_pos - robot, axis=1)
-            blocked |= (d_rn < rad + robot_r) & (d_rn < np.linalg.norm(pos - robot, axis=1))
+            d_rn = _norm(new_pos - robot)
+            blocked |= (d_rn < rad + robot_r) & (d_rn < _norm(pos - robot))
         new_pos[blocked] = pos[blocked]
         new_vel[blocked] = 0.0
         self.pos[idx], self.vel[idx] = new_pos, new_vel
@@ -420,7 +425,9 @@ class PeopleSimulation:
 
     def _advance_routes(self, idx: np.ndarray) -> None:
         tol = self.params.goal_tolerance_m
-        for i in idx:
+        # who may be within tolerance (a generous bound); np.linalg.norm below decides, as before
+        near = _norm(self.goal[idx] - self.pos[idx]) <= tol * (1 + 1e-9) + 1e-12
+        for i in idx[near]:
             if np.linalg.norm(self.goal[i] - self.pos[i]) > tol:
                 continue
             if self.mode[i] == GATHER:
@@ -436,7 +443,7 @@ class PeopleSimulation:
             self.goal[i] = self._routes[i][k]
 
     def _update_yaw(self, dt: float, robot: np.ndarray | None) -> None:
-        speed = np.linalg.norm(self.vel, axis=1)
+        speed = _norm(self.vel)
         walking = speed > 0.1
         target = self.yaw_target.copy()
         target[walking] = np.arctan2(self.vel[walking, 1], self.vel[walking, 0])

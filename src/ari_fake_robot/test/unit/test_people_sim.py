@@ -360,3 +360,27 @@ def test_ground_truth_equals_the_element_by_element_reference():
     run(sim, 3.0, robot_xy=(0.5, -1.0), robot_r=0.3, record=check)
     assert {"wave", "point", "none"} <= {g for g, *_ in seen}
     assert True in {sp for _, sp, *_ in seen} and "g" in {gid for *_, gid, _ in seen}
+
+
+def test_norm_and_obstacle_query_are_the_numpy_arithmetic():
+    """`_norm` is np.linalg.norm(axis=-1) bit for bit; `ObstacleField.query`'s unit directions,
+    precomputed per cell, are those it computed per point (grad / |grad|, 0 where flat)."""
+    from ari_fake_robot.people_sim import ObstacleField, _norm
+
+    rng = np.random.default_rng(4)
+    for shape in ((0, 2), (7, 2), (9, 9, 2), (5, 3)):
+        x = rng.normal(size=shape) * 10.0 ** rng.integers(-8, 8, size=shape)
+        assert np.array_equal(_norm(x), np.linalg.norm(x, axis=-1))
+        assert np.array_equal(_norm(x, keepdims=True), np.linalg.norm(x, axis=-1, keepdims=True))
+    world = make_world([], obstacles=[{"name": "box", "polygon": [[1, 1], [2, 1], [2, 3], [1, 3]]}])
+    field = ObstacleField.from_world(world, 0.1)
+    xy = rng.uniform(-11, 11, size=(2000, 2))
+    d, n = field.query(xy)
+    h, w = field.dist.shape
+    ij = np.floor((xy - field.origin) / field.res).astype(int)
+    row, col = np.clip(ij[:, 1], 0, h - 1), np.clip(ij[:, 0], 0, w - 1)
+    g = field.grad[row, col]
+    norm = np.linalg.norm(g, axis=1, keepdims=True)
+    assert np.array_equal(d, field.dist[row, col])
+    assert np.array_equal(n, np.divide(g, norm, out=np.zeros_like(g), where=norm > 1e-9))
+    assert (n == 0).all(axis=1).any() and (n != 0).any()

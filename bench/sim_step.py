@@ -8,7 +8,10 @@ people present (its own, then loop walkers across the room), the robot driving a
 at every step. Printed: steps per second and the ratio to real time (simulated seconds per
 wall-clock second; the goal of issue 11 is >= 1000x), then the same without the local grid,
 then rl_nav's environment step with its default observation (the static map's crop instead of
-the range sensor, 0.2 s per step), and where the time of one step goes (each part timed
+the range sensor) and with the range sensor (``observation.obstacles: range_sensor``, the
+ray-cast local grid), both as ratios to real time at the env's control period (0.2 s), then the
+local grid alone: its numba kernels against the numpy reference (`compute_reference`), timed in
+this process on the same poses, and where the time of one step goes (each part timed
 separately, the same calls as `step`).
 
 Run:  .venv/bin/python3 bench/sim_step.py [--steps 500] [--people 10]
@@ -24,11 +27,13 @@ from _workspace import ROOT  # noqa: E402 - first: one core, the sources on sys.
 # isort: split
 
 import argparse  # noqa: E402
+import dataclasses  # noqa: E402
 import math  # noqa: E402
 import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
+from ari_fake_robot.local_grid import LocalGridSensor  # noqa: E402
 from ari_fake_robot.simulation import Simulation, SimulationConfig  # noqa: E402
 from spring_common.robot_model import BaseLimits, Frames, RobotModel  # noqa: E402
 from spring_common.world import World  # noqa: E402
@@ -110,19 +115,24 @@ def breakdown(sim: Simulation, dt: float, steps: int) -> dict[str, float]:
         parts["people (social force)"] += time.perf_counter() - t
         truth = timed("perception", sim.people.ground_truth)
         sim.perceived = timed("perception", sim.perception.observe, sim.t_s, camera, truth)
-        timed("people -> base", sim.sync_people)
-        timed("observation w/o grid", sim.observe, collisions, False, camera)
+        timed("people -> base", sim._sync_people, truth)
+        timed("observation w/o grid", sim._observation, collisions, False, camera, list(truth))
         timed("local grid", sim.local_grid)
     return {name: 1e3 * s / steps for name, s in parts.items()}
 
 
-def env_rate(n_people: int, steps: int) -> tuple[float, float]:
-    """rl_nav's `SocialNavEnv` with its default observation (the static map's crop, no ray
-    casting), random actions, resets included: (env steps/s, simulated s per wall-clock s)."""
+def env_rate(n_people: int, steps: int, obstacles: str = "static_map") -> tuple[float, float]:
+    """rl_nav's `SocialNavEnv` with the given obstacle channel (``static_map``: its default,
+    the static map's crop, no ray casting; ``range_sensor``: the local grid), random actions,
+    resets included: (env steps/s, simulated s per wall-clock s)."""
     from rl_nav.env import SocialNavEnv
+    from rl_nav.env_config import load_env_config
     from rl_nav.scenarios import ScenarioConfig
 
-    env = SocialNavEnv("discrete", scenario_config=ScenarioConfig(
+    cfg = load_env_config(None)
+    cfg = dataclasses.replace(cfg, observation=dataclasses.replace(cfg.observation,
+                                                                   obstacles=obstacles))
+    env = SocialNavEnv("discrete", config=cfg, scenario_config=ScenarioConfig(
         n_people=(n_people, n_people), goal_weights={"pose": 1.0}))
     env.reset(seed=0)
     env.action_space.seed(0)
@@ -135,12 +145,33 @@ def env_rate(n_people: int, steps: int) -> tuple[float, float]:
     return rate, rate * env.cfg.control.period_s
 
 
+def grid_speedup(sim: Simulation, steps: int) -> tuple[float, float]:
+    """The local grid alone on the poses and discs of a run: (ms per grid, numba kernels;
+    ms per grid, numpy reference)."""
+    sim.reset(0)
+    states = []
+    for k in range(steps):
+        sim.step(*command(k), 0.02, grid=False)
+        states.append((sim.base.pose, *sim.base.people_discs))
+    sensor = LocalGridSensor(sim.config.local_grid, sim.world.occupancy())
+    out = []
+    for f in (sensor.compute, sensor.compute_reference):
+        t = time.perf_counter()
+        for state in states:
+            f(*state)
+        out.append(1e3 * (time.perf_counter() - t) / steps)
+    return out[0], out[1]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--steps", type=int, default=500)
     parser.add_argument("--people", type=int, default=10)
     args = parser.parse_args()
+    t = time.perf_counter()
     sim, rate_hz = build(args.people)
+    sim.local_grid()  # the kernels' first call: numba compiles them, or loads its cache
+    first_s = time.perf_counter() - t
     dt = 1.0 / rate_hz
     n_people = len(sim.observe(grid=False).people)
     cells = sim.config.local_grid.cells
@@ -155,7 +186,14 @@ def main() -> None:
           f"real time; the grid costs {without / with_grid:.1f}x")
     env_steps, env_speed = env_rate(args.people, args.steps)
     print(f"rl_nav env step (static-map observation, 0.2 s): {env_steps:8.1f} steps/s = "
-          f"{env_speed:7.2f}x real time")
+          f"{env_speed:7.2f}x real time (goal 1000x: {env_speed / 1000:.3f} of it)")
+    env_steps, env_speed = env_rate(args.people, args.steps, "range_sensor")
+    print(f"rl_nav env step (range-sensor local grid, 0.2 s): {env_steps:8.1f} steps/s = "
+          f"{env_speed:7.2f}x real time (goal 1000x: {env_speed / 1000:.3f} of it)")
+    fast, reference = grid_speedup(sim, max(args.steps // 5, 20))
+    print(f"local grid alone: numba {fast:.3f} ms, numpy reference {reference:.3f} ms: "
+          f"{reference / fast:.1f}x faster (same process, same poses; the simulation's build "
+          f"with the kernels' first call: {first_s:.2f} s)")
     parts = breakdown(sim, dt, max(args.steps // 2, 50))
     total = sum(parts.values())
     print(f"where one step's {total:.2f} ms go:")

@@ -8,7 +8,7 @@ observation:
   size_m: 6.4              # robot-centric grid side (m); with resolution 0.2 -> 32 x 32
   resolution_m: 0.2        # 0.1 (64 x 64) costs the CNN about 4x more per training step
   obstacles: static_map    # channel 0: a crop of the static map, or range_sensor (the simulated
-                           # local grid, as /slam/grid_map; ray casting, about 5x slower)
+                           # local grid, as /slam/grid_map; ray casting, about 1.1x slower)
   range_m: 3.2             # the range sensor's range (ray casting cost ~ range^2/res)
   goal: waypoint           # the goal input: the global path's waypoint (as the MPC's), or final
   people_source: "true"    # "true" (simulated people) or "perceived" (head camera tracks)

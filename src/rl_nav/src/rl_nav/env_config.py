@@ -41,7 +41,7 @@ class ObservationConfig:
 
     size_m: float = 6.4
     resolution_m: float = 0.2
-    obstacles: str = "static_map"     # or "range_sensor" (the local grid; about 5x slower)
+    obstacles: str = "static_map"     # or "range_sensor" (the local grid; about 1.1x slower)
     range_m: float = 3.2
     goal: str = "waypoint"            # or "final"
     people_source: str = "true"       # "true": simulated people; "perceived": the camera's tracks

@@ -35,8 +35,9 @@ from social_perception.inference import (  # noqa: E402
     EngagementRunner,
     WillingnessRunner,
 )
-from social_perception.models import build_model  # noqa: E402
 from social_perception.online import Frame, IdMap, OnlineConfig, person_views  # noqa: E402
+
+from social_perception.models import build_model  # noqa: E402
 
 
 def online_frame(cam_frame) -> Frame:

@@ -8,10 +8,11 @@ from pathlib import Path
 
 import rosgraph
 import rospy
-from social_perception.models import build_model
 from social_perception.training import save_checkpoint
 from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
+
+from social_perception.models import build_model
 
 NODES = ("/willingness_net", "/engagement_net", "/addressee_net")
 

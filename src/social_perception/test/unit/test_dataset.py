@@ -35,7 +35,6 @@ from social_perception.labels import (
     side_of,
     willingness_label,
 )
-from social_perception.models import build_model
 from social_perception.runs import RunConfig, train_run
 from social_perception.scenes import Actor, script_scene
 from social_perception.training import TrainConfig, load_checkpoint
@@ -43,6 +42,7 @@ from spring_common.world import World
 
 from social_perception import baseline
 from social_perception.config import load_config
+from social_perception.models import build_model
 
 RULES = LabelRules()
 SHORT = dataclasses.replace(DatasetConfig(), scene=SceneParams(duration_s=3.0))

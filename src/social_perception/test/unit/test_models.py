@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import pytest
 import torch
+
+from social_perception.config import AddresseeConfig, EngagementConfig, WillingnessConfig
 from social_perception.models import (
     SKELETON_DIM,
     AddresseeNet,
@@ -11,8 +13,6 @@ from social_perception.models import (
     WillingnessNet,
     build_model,
 )
-
-from social_perception.config import AddresseeConfig, EngagementConfig, WillingnessConfig
 
 
 @pytest.fixture(autouse=True)

@@ -16,7 +16,6 @@ from social_perception.inference import (
     WillingnessRunner,
     load_network,
 )
-from social_perception.models import build_model
 from social_perception.node_config import NodeConfig
 from social_perception.online import (
     Frame,
@@ -32,6 +31,7 @@ from spring_common.robot_model import Frames
 from spring_common.world import World
 
 from social_perception.config import load_config
+from social_perception.models import build_model
 
 IMAGE = np.zeros((240, 320, 3), np.uint8)
 BOX = (0.4, 0.2, 0.6, 0.9)

@@ -6,7 +6,6 @@ import json
 
 import pytest
 import torch
-from social_perception.models import build_model
 from social_perception.training import (
     LOSSES,
     TrainConfig,
@@ -20,6 +19,7 @@ from social_perception.training import (
 )
 
 from social_perception.config import ACTIONS, ADDRESSEES
+from social_perception.models import build_model
 
 # the engagement network smaller than its defaults (32 px, 4 frames): the loop is under test here,
 # and its default 10 x 64 x 64 frames cost ~0.15 s a step

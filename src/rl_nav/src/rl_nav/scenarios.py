@@ -9,6 +9,14 @@ Everything is drawn from one numpy Generator: the same seed gives the same scena
 that fails validation (start or goal not free, not connected, no approach pose) is redrawn from
 the same generator, so this stays deterministic.
 
+Every scenario can be solved without entering anyone's intimate space or a group's o-space
+(``keep_passage``): a person standing or seated, or a group, that would close the last passage
+from the start to the goal is not placed. The passage is the free space the social MPC's safety
+check leaves the robot's centre: the walls' clearance, and disks of the intimate radius plus the
+robot's radius around each person who stays put and of the o-space radius plus the robot's
+radius around each group (the target person or group excepted: the robot goes to it). Walkers
+do not count: they move on.
+
 Example::
 
     scenario = generate_scenario(np.random.default_rng(7), robot_radius_m=model.base_radius_m)
@@ -35,7 +43,7 @@ from spring_common.world import (
     rasterise,
 )
 
-from social_mpc_nav.config import ApproachParams
+from social_mpc_nav.config import ApproachParams, ModeParams
 
 Pose = tuple[float, float, float]
 ROLES = ("standing", "seated", "walking", "group")
@@ -68,6 +76,8 @@ class ScenarioConfig:
     min_goal_distance_m: float = 2.5
     person_radius_m: float = 0.25          # as the fake ARI's people (PeopleSimParams)
     robot_clearance_m: float = 0.1         # free space beyond the robot's radius at start/goal
+    keep_passage: bool = True              # leave a way to the goal around everyone who stays put
+    intimate_radius_m: float = ModeParams.intimate_radius_m  # ... outside their intimate space
     max_attempts: int = 100
 
     def __post_init__(self) -> None:
@@ -154,6 +164,7 @@ class _Draw:
         self.approach, self.social = approach, social
         self.people: list[dict[str, Any]] = []
         self.groups: list[dict[str, Any]] = []
+        self.target_id: str | None = None
 
     # -- random helpers --------------------------------------------------------------------
     def uniform(self, lo_hi: tuple[float, float]) -> float:
@@ -182,7 +193,8 @@ class _Draw:
                                for o in self.obstacles])
         dist, self.clearance = clearance_map(self.grid)
         need = self.robot_r + self.cfg.robot_clearance_m
-        self.components, _ = label(dist > need)
+        self.free = dist > need
+        self.components, _ = label(self.free)
         self.start = self.free_point(lambda p: self.connected(p, None), need)
         self.start_yaw = float(self.rng.uniform(-math.pi, math.pi))
         kind = self.choice(self.cfg.goal_weights)
@@ -199,8 +211,9 @@ class _Draw:
         else:
             size = int(self.rng.integers(self.cfg.group_size[0], self.cfg.group_size[1] + 1))
             self.goal_xy = far
-            target_id = self.add_group(far, size)
+            target_id = self.add_group(far, size, target=True)
             n -= size
+        self.target_id = target_id
         for _ in range(4 * max(n, 0)):  # a crowded room may not take everyone: bounded tries
             if n <= 0:
                 break
@@ -302,6 +315,43 @@ class _Draw:
         r = self.robot_r + self.cfg.person_radius_m
         if any(math.dist(self.goal_xy, q["pose"][:2]) <= r for q in self.people):
             raise _Reject
+        if not self.passage_open(final=True):
+            raise _Reject
+
+    def passage_open(self, final: bool = False) -> bool:
+        """Whether the robot's centre can still go from the start to the goal around the
+        safety check's disks of everyone who stays put (see the module; always with
+        ``keep_passage`` off). Until the approach pose is known (not ``final``), the goal is
+        the target person or group itself and their own disks are left out; at the end, only
+        those of the target's members whom the approach pose is inside."""
+        if not self.cfg.keep_passage:
+            return True
+        states = {q["id"]: social_state(q) for q in self.people}
+        target = {self.target_id} | {m for g in self.groups if g["id"] == self.target_id
+                                     for m in g["members"]}
+        reach = self.cfg.intimate_radius_m + self.robot_r
+        disks = [(q["pose"][0], q["pose"][1], reach) for q in self.people
+                 if "motion" not in q and not (q["id"] in target and (
+                     not final or math.dist(q["pose"][:2], self.goal_xy) < reach))]
+        for g in self.groups:
+            if g["id"] != self.target_id:
+                o = GroupState.from_members(g["id"], [states[m] for m in g["members"]])
+                disks.append((o.cx, o.cy, o.radius_m + self.robot_r))
+        g, free = self.grid, self.free.copy()
+        for cx, cy, reach in disks:  # each disk on its bounding box of cells only
+            (r0, c0), (r1, c1) = (g.world_to_cell(cx - reach, cy - reach),
+                                  g.world_to_cell(cx + reach, cy + reach))
+            if r1 < 0 or c1 < 0:
+                continue
+            r0, c0 = max(r0, 0), max(c0, 0)
+            ys = g.origin_y + (np.arange(r0, r1 + 1) + 0.5) * g.resolution_m
+            xs = g.origin_x + (np.arange(c0, c1 + 1) + 0.5) * g.resolution_m
+            box = free[r0:r1 + 1, c0:c1 + 1]
+            box &= ((xs[None, :] - cx) ** 2 + (ys[:, None] - cy) ** 2 >= reach * reach)[
+                :box.shape[0], :box.shape[1]]
+        components, _ = label(free)
+        a, b = g.world_to_cell(*self.start), g.world_to_cell(*self.goal_xy)
+        return bool(components[a] != 0 and components[a] == components[b])
 
     # -- people ------------------------------------------------------------------------------
     def new_id(self) -> str:
@@ -317,14 +367,16 @@ class _Draw:
         self.people.append(entry)
         return pid
 
-    def add_group(self, centre: np.ndarray, size: int) -> str:
-        """Members on a circle facing its centre (an F-formation), static."""
+    def add_group(self, centre: np.ndarray, size: int, target: bool = False) -> str:
+        """Members on a circle facing its centre (an F-formation), static. The target group
+        stands where the goal will be (its approach pose), so only it ignores the goal."""
         radius = max(0.6, 0.3 * size)
         phase = float(self.rng.uniform(0, 2 * math.pi))
         angles = phase + 2 * math.pi * np.arange(size) / size
         spots = [centre + radius * np.array([math.cos(a), math.sin(a)]) for a in angles]
         saved_goal = self.goal_xy
-        self.goal_xy = centre + 100.0  # the goal is not known yet; members may stand anywhere
+        if target:
+            self.goal_xy = centre + 100.0
         ok = all(self.person_ok(s) for s in spots) and all(
             math.dist(a, b) > 2 * self.cfg.person_radius_m for i, a in enumerate(spots)
             for b in spots[i + 1:])
@@ -337,7 +389,16 @@ class _Draw:
         return gid
 
     def add_role(self, role: str) -> int:
-        """One person (or a group) of ``role``; returns how many people that was (0: skipped)."""
+        """One person (or a group) of ``role``; returns how many people that was (0: skipped,
+        also when they would close the last passage to the goal: `passage_open`)."""
+        people, groups = len(self.people), len(self.groups)
+        added = self.place_role(role)
+        if added and role != "walking" and not self.passage_open():
+            del self.people[people:], self.groups[groups:]
+            return 0
+        return added
+
+    def place_role(self, role: str) -> int:
         r = self.cfg.person_radius_m
         if role == "seated":
             free = [c for c in self.chairs

@@ -16,6 +16,7 @@ from rl_nav.scenarios import (
     scenario_social_states,
     standard_evaluation_set,
 )
+from scipy.ndimage import label
 from social_mpc_nav.approach import approach_pose
 from social_mpc_nav.social import GroupState, SocialParams
 
@@ -105,3 +106,53 @@ def test_standard_evaluation_set(radius):
     assert motions == {"static", "waypoints", "social_force"}
     assert all(s.goal_kind == "pose" for s in scenarios)
     assert scenarios[7] == generate_scenario(EVALUATION_SEEDS[7], radius, EVALUATION_CONFIG)
+
+
+def blocked(scenario, radius):
+    """Whether the start and the goal lie in different parts of the free space that the MPC's
+    safety check leaves the robot's centre around everyone who stays put (written here from the
+    definition, apart from the generator's own check)."""
+    cfg = ScenarioConfig()
+    grid = scenario.world.occupancy()
+    dist, _ = clearance_map(grid)
+    free = dist > radius + cfg.robot_clearance_m
+    h, w = grid.data.shape
+    xs = grid.origin_x + (np.arange(w) + 0.5) * grid.resolution_m
+    ys = grid.origin_y + (np.arange(h) + 0.5) * grid.resolution_m
+    states = {s.id: s for s in scenario_social_states(scenario.world)}
+    gx, gy = scenario.goal[:2]
+    reach = cfg.intimate_radius_m + radius
+    disks = [(p["pose"][0], p["pose"][1], reach) for p in scenario.spec["people"]
+             if "motion" not in p and math.hypot(p["pose"][0] - gx, p["pose"][1] - gy) >= reach]
+    for g in scenario.world.groups:
+        if g.id != scenario.target_id:
+            o = GroupState.from_members(g.id, [states[m] for m in g.members])
+            disks.append((o.cx, o.cy, o.radius_m + radius))
+    for cx, cy, r in disks:
+        free &= (xs[None, :] - cx) ** 2 + (ys[:, None] - cy) ** 2 >= r * r
+    parts, _ = label(free)
+    a = grid.world_to_cell(*scenario.start[:2])
+    b = grid.world_to_cell(gx, gy)
+    return not (parts[a] != 0 and parts[a] == parts[b])
+
+
+def test_a_passage_stays_open_around_people_who_stay_put(radius):
+    """Nobody standing or seated, and no group, closes the last way to the goal outside their
+    intimate space and o-space; without ``keep_passage`` crowded rooms are often closed."""
+    seeds = range(20_000, 20_040)
+    crowded = ScenarioConfig(n_people=(12, 20))
+    assert not [s for s in seeds if blocked(generate_scenario(s, radius, crowded), radius)]
+    loose = ScenarioConfig(n_people=(12, 20), keep_passage=False)
+    closed = [s for s in seeds if blocked(generate_scenario(s, radius, loose), radius)]
+    assert len(closed) >= 5, closed
+
+
+def test_no_group_stands_on_the_goal(radius):
+    """Only the target group ignores the goal when placed: another group's members keep the
+    distance anyone keeps from it."""
+    for seed in range(20_000, 20_060):
+        s = generate_scenario(seed, radius, ScenarioConfig(keep_passage=False))
+        members = {m for g in s.world.groups if g.id != s.target_id for m in g.members}
+        for p in s.world.people:
+            if p.id in members:
+                assert math.dist(p.pose[:2], s.goal[:2]) > radius + 0.25 + 0.3, (seed, p.id)

@@ -41,6 +41,11 @@ Keys and definitions:
 - ``intimate_time_s``: sum of dt_i over the steps whose end has the nearest person's edge
   distance < 0.45 m (``intimate_m``); ``personal_time_s``: the same for < 1.2 m
   (``personal_m``; it includes the intimate time);
+- ``intimate_robot_time_s``: the part of ``intimate_time_s`` that the robot brought about: sum
+  of dt_i over the steps ending with someone's edge distance < ``intimate_m`` while the robot's
+  own displacement p_i - p_(i-1) took it towards that person (its component along the
+  direction from p_(i-1) to them above ``still_linear_mps`` x dt_i). A walker who comes at a
+  robot standing still, or passing by, counts in ``intimate_time_s`` only;
 - ``jerk_linear_mps3``, ``jerk_angular_radps3``: the mean magnitude of the jerk d2v/dt2 (and
   d2w/dt2) of the executed velocities, resampled (linear interpolation) every
   ``jerk_dt_s`` = 0.2 s from t_0 to t_N: mean |v_(k+1) - 2 v_k + v_(k-1)| / jerk_dt_s^2 (m/s^3,
@@ -145,6 +150,7 @@ TABLE = (
     Metric("mean_distance_people_m", "mean distance to the nearest person, edge (m)"),
     Metric("min_centre_distance_people_m", "min distance to people, centre to centre (m)"),
     Metric("intimate_time_s", "time in intimate space, < 0.45 m edge (s)"),
+    Metric("intimate_robot_time_s", "... of which the robot moved towards them (s)"),
     Metric("personal_time_s", "time in personal space, < 1.2 m edge (s)"),
     Metric("social_time_s", "time in social space, < 3.6 m edge (s)"),
     Metric("ospace_intrusions", "group o-space intrusions (episodes with groups)"),
@@ -200,6 +206,27 @@ def nearest_distances(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radius_
     centre = np.where(np.isnan(centre), math.inf, centre)
     edge = np.where(np.isnan(edge), math.inf, edge)
     return centre.min(axis=1), edge.min(axis=1)
+
+
+def closing_in(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radius_m: float,
+               people_radius_m: np.ndarray, t_s: np.ndarray, within_m: float,
+               min_speed_mps: float) -> np.ndarray:
+    """Per step i = 1..N, whether the robot ended it within ``within_m`` (edge) of someone
+    after its own displacement took it towards them faster than ``min_speed_mps`` ((N,))."""
+    robot_xy = np.asarray(robot_xy, float).reshape(-1, 2)
+    n = len(robot_xy)
+    people_xy = np.asarray(people_xy, float).reshape(n, -1, 2)
+    if people_xy.shape[1] == 0 or n < 2:
+        return np.zeros(max(n - 1, 0), bool)
+    rel = people_xy[1:] - robot_xy[:-1, None, :]
+    dist = np.linalg.norm(rel, axis=2)
+    step = np.diff(robot_xy, axis=0)[:, None, :]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        towards = (step * rel).sum(axis=2) / dist          # m along the way to each person
+        speed = towards / np.diff(np.asarray(t_s, float))[:, None]
+    edge = (np.linalg.norm(people_xy[1:] - robot_xy[1:, None, :], axis=2) - robot_radius_m
+            - np.asarray(people_radius_m, float)[None, :])
+    return ((edge < within_m) & (speed > min_speed_mps)).any(axis=1)  # NaN (absent): False
 
 
 def ospace_inside(robot_xy: np.ndarray, people_xy: np.ndarray, groups: Sequence[Sequence[int]],
@@ -281,6 +308,8 @@ def episode_metrics(record: Any, params: MetricParams | None = None) -> dict[str
     inside = ospace_inside(xy, record.people_xy, groups, record.robot_radius_m,
                            record.people_radius_m)
     entries = float(np.count_nonzero(inside[1:] & ~inside[:-1]) + int(inside[0]))
+    robot_in = closing_in(xy, record.people_xy, record.robot_radius_m, record.people_radius_m,
+                          t, p.intimate_m, p.still_linear_mps)
     sii = social_individual_index(xy, record.people_xy, p.sii_distance_m)
     v_max = float(record.max_linear_mps)
     straight_time = straight / v_max if v_max > 0 else math.nan
@@ -312,6 +341,7 @@ def episode_metrics(record: Any, params: MetricParams | None = None) -> dict[str
         "min_centre_distance_people_m": finite_or_nan(centre, np.min),
         "mean_centre_distance_people_m": finite_or_nan(centre, np.mean),
         "intimate_time_s": float(dt[end_edge < p.intimate_m].sum()),
+        "intimate_robot_time_s": float(dt[robot_in].sum()),
         "personal_time_s": float(dt[end_edge < p.personal_m].sum()),
         "jerk_linear_mps3": mean_jerk(t, vel[:, 0], p.jerk_dt_s),
         "jerk_angular_radps3": mean_jerk(t, vel[:, 1], p.jerk_dt_s),

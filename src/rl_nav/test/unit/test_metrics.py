@@ -126,6 +126,25 @@ def test_a_pass_near_a_person():
     other = episode_metrics(record(poses, people_xy=people, radii=[0.25]),
                             MetricParams(intimate_m=0.3))
     assert other["intimate_time_s"] == pytest.approx(0.6)  # centre < 0.85: |x| < 0.287
+    # the robot comes closer on the steps starting at x < 0: the ends x = -0.55 .. 0.05
+    assert m["intimate_robot_time_s"] == pytest.approx(0.7)
+
+
+def test_intimate_space_the_robot_closes_and_the_one_a_walker_closes():
+    """A walker coming at a robot standing still puts it in their intimate space, but the
+    robot did not move there; a robot driving up to someone standing and stopping did, until
+    it stopped."""
+    n = 30
+    still = np.zeros((n, 3))
+    walker = np.column_stack([np.linspace(3.0, 0.7, n), np.zeros(n)])[:, None, :]
+    m = episode_metrics(record(still, people_xy=walker, radii=[0.25]))
+    assert m["intimate_time_s"] == pytest.approx(0.4) and m["intimate_robot_time_s"] == 0.0
+    xs = np.minimum(0.1 * np.arange(n), 1.5)  # 1 m/s up to x = 1.5, then stopped
+    poses = np.column_stack([xs, np.zeros(n), np.zeros(n)])
+    person = np.tile([[2.43, 0.0]], (n, 1, 1))  # edge 1.88 - x: < 0.45 at x = 1.5 only
+    m = episode_metrics(record(poses, people_xy=person, radii=[0.25]))
+    assert m["intimate_time_s"] == pytest.approx(1.5)  # step ends x = 1.5, held to t = 2.9
+    assert m["intimate_robot_time_s"] == pytest.approx(0.1)  # only the step 1.4 -> 1.5
 
 
 def test_absent_people_are_skipped_and_collisions_say_with_what():

@@ -51,6 +51,9 @@ planner:
                             # o-spaces), so that it goes around them where it can; 0: the static map
                             # alone (1), default 0 (8 gave fewer o-space entries and less time in
                             # intimate space but 0.74 success against 0.78: social_mpc_nav README)
+  keep_out: true            # the path goes around the disks the safety check keeps the robot out of
+                            # (intimate space of people standing still, groups' o-spaces) where a way
+                            # around exists, else through them (true|false), default true
   people_sight_level: 0.3   # a waypoint's line of sight crosses no cell of F_soc above this (1), default 0.3
   waypoint_max_m: 3.0       # waypoints at most this far apart (m), default 3
   waypoint_reached_m: 0.4   # a waypoint closer than this is passed (m), default 0.4

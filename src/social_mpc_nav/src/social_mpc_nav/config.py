@@ -117,6 +117,7 @@ class PlannerParams:
     resolution_m: float = 0.1
     cost_slowdown: float = 4.0
     people_slowdown: float = 0.0
+    keep_out: bool = True
     people_sight_level: float = 0.3
     waypoint_max_m: float = 3.0
     waypoint_reached_m: float = 0.4
@@ -219,7 +220,10 @@ def _build(cls, section: str, values: Mapping):
     kwargs = {}
     for name, value in values.items():
         default = getattr(cls(), name)
-        if isinstance(default, str):
+        if isinstance(default, bool):
+            if not isinstance(value, bool):
+                raise ValueError(f"{section}.{name}: {value!r} must be true or false")
+        elif isinstance(default, str):
             if not isinstance(value, str):
                 raise ValueError(f"{section}.{name}: {value!r} must be a string")
         elif isinstance(default, int) and not isinstance(default, bool):

@@ -100,11 +100,19 @@ class GlobalPlanner:
                 f"obstacle, closer than the robot's radius {self.radius:.2f} m")
 
     def plan(self, mask: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float],
-             social: np.ndarray | None = None) -> Path:
+             social: np.ndarray | None = None, keep_out: np.ndarray | None = None) -> Path:
         """The path from ``start_xy`` to ``goal_xy`` on ``mask`` (a boolean obstacle grid);
-        ``social``: F_soc on `planning_grid` (none: the static map alone)."""
+        ``social``: F_soc on `planning_grid` (none: the static map alone); ``keep_out``: cells
+        of `planning_grid` that count as obstacles for the path (not for the goal's check); the
+        path then keeps ``sight_radius_m`` from every obstacle, not only the robot's radius."""
         self.check_goal(mask, goal_xy)
         grid, coarse, dist = self._prepare(mask)
+        if keep_out is not None:
+            if keep_out.shape != coarse.shape:
+                raise ValueError(f"keep-out cells of shape {keep_out.shape}, the planning "
+                                 f"grid's is {coarse.shape}")
+            coarse = coarse | keep_out
+            dist = distance_to_obstacles(coarse, grid.resolution_m)
         res = grid.resolution_m
         h, w = coarse.shape
         sr, sc = grid.world_to_cell(*start_xy)
@@ -113,7 +121,10 @@ class GlobalPlanner:
         gr, gc = grid.world_to_cell(*goal_xy)
         rows, cols = np.mgrid[0:h, 0:w]
         near_start = (rows - sr) ** 2 + (cols - sc) ** 2 <= (2.0 * self.radius / res + 1.5) ** 2
-        passable = (dist >= self.radius) | (near_start & ~coarse)
+        # around kept-out spaces only by ways as wide as the MPC keeps from walls: a squeeze
+        # between a wall and someone's space is left to the plan without them (the caller's)
+        clear = self.radius if keep_out is None else self.sight_radius
+        passable = (dist >= clear) | (near_start & ~coarse)
         proximity = np.clip(1.0 - (dist - self.radius) / max(self.radius, res), 0.0, 1.0)
         slowdown = self.params.cost_slowdown * proximity
         sight = dist >= self.sight_radius

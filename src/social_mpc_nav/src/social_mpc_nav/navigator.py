@@ -533,8 +533,18 @@ class Navigator:
         return math.hypot(ref[0] - obs.robot[0], ref[1] - obs.robot[1])
 
     def _plan(self, obs: Observation, goal_xy: tuple[float, float]) -> None:
-        self.path = self.planner.plan(obs.static_mask, obs.robot[:2], goal_xy,
-                                      self._social_layer(obs))
+        """The global path; around the safety check's disks of the people who stand still
+        (`_keep_out`) where a way around exists, else through them (the robot then waits there,
+        or passes once they move or make room)."""
+        social_layer = self._social_layer(obs)
+        keep_out = self._keep_out(obs, goal_xy)
+        try:
+            self.path = self.planner.plan(obs.static_mask, obs.robot[:2], goal_xy,
+                                          social_layer, keep_out)
+        except PlanningError as err:
+            if keep_out is None or err.kind != "unreachable":
+                raise
+            self.path = self.planner.plan(obs.static_mask, obs.robot[:2], goal_xy, social_layer)
         self.wp_index = 0
         self.t_plan = obs.t_s
         self.plan_goal = tuple(goal_xy)
@@ -609,16 +619,51 @@ class Navigator:
             social.pack_people(still, max(len(still), 1), cfg.social.sitting_scale),
             social.pack_groups(groups, max(len(groups), 1), cfg.social.group_sigma_scale),
             cfg.social, grid.origin_x, grid.origin_y, grid.resolution_m, grid.data.shape)
+        inside = self._disk_cells(obs, self._still_disks(still, groups))
+        layer[inside] = np.maximum(layer[inside], 1.0)
+        return layer
+
+    def _keep_out(self, obs: Observation, goal_xy: tuple[float, float]) -> np.ndarray | None:
+        """The cells of the planning grid that the path treats as obstacles: the intimate
+        space of the people standing still and the o-space of the groups, grown by the MPC's
+        obstacle margin ``inflation_m`` (the robot's centre, a radius away, then stays where the
+        safety check lets it, with the margin the MPC keeps from walls), but not the JOIN target's
+        and none whose safety disk holds the robot or the goal already (someone walked up);
+        None: nothing to keep out of (``planner.keep_out`` off, FOLLOW, nobody)."""
+        cfg, goal = self.cfg, self.goal
+        if not cfg.planner.keep_out or goal.mode == Mode.FOLLOW:
+            return None
+        end: set[str] = set()
+        if self._needs_approach(goal):
+            end = ({goal.target_id} if goal.target == Target.PERSON
+                   else set(obs.groups.get(goal.target_id, ())))
+        still = [p for pid, p in obs.people.items() if pid not in end
+                 and math.hypot(p.vx, p.vy) < cfg.modes.still_speed_mps]
+        groups = [g for g in self._all_groups(obs) if not end & set(g.members)]
+        points, r, margin = (obs.robot[:2], goal_xy), self.bounds.radius_m, cfg.mpc.inflation_m
+        disks = [(cx, cy, space + margin)
+                 for cx, cy, space in self._still_disks(still, groups, 0.0)
+                 if all(math.hypot(x - cx, y - cy) >= space + margin + r for x, y in points)]
+        return self._disk_cells(obs, disks) if disks else None
+
+    def _still_disks(self, still: list, groups: list, robot_radius_m: float | None = None
+                     ) -> list[tuple[float, float, float]]:
+        """(x, y, reach) of the disks `_move_ok` keeps the robot's centre out of (with
+        ``robot_radius_m`` 0: the spaces themselves)."""
+        r = self.bounds.radius_m if robot_radius_m is None else robot_radius_m
+        return ([(p.x, p.y, self.cfg.modes.intimate_radius_m + r) for p in still]
+                + [(g.cx, g.cy, g.radius_m + r) for g in groups])
+
+    def _disk_cells(self, obs: Observation, disks: list) -> np.ndarray:
+        """The cells of the planning grid inside any of ``disks``."""
+        grid = self.planner.planning_grid(obs.static_mask)
         h, w = grid.data.shape
         xs = grid.origin_x + (np.arange(w) + 0.5) * grid.resolution_m
         ys = grid.origin_y + (np.arange(h) + 0.5) * grid.resolution_m
-        r = self.bounds.radius_m
-        disks = [(p.x, p.y, cfg.modes.intimate_radius_m + r) for p in still]
-        disks += [(g.cx, g.cy, g.radius_m + r) for g in groups]
+        inside = np.zeros((h, w), bool)
         for cx, cy, reach in disks:
-            inside = (xs[None, :] - cx) ** 2 + (ys[:, None] - cy) ** 2 < reach ** 2
-            layer[inside] = np.maximum(layer[inside], 1.0)
-        return layer
+            inside |= (xs[None, :] - cx) ** 2 + (ys[:, None] - cy) ** 2 < reach ** 2
+        return inside
 
     def _guide_limit(self, obs: Observation, v: float) -> float:
         """GUIDE: slower when the person has fallen behind (farther from the goal than the robot)

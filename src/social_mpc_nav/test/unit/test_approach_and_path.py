@@ -157,3 +157,27 @@ def test_a_social_layer_takes_the_path_around_someone_standing_on_it(box_world, 
         assert line_of_sight(around.sight, grid.world_to_cell(*a), grid.world_to_cell(*b))
     with pytest.raises(ValueError, match="shape"):
         planner.plan(mask, start, goal, layer[:-1])
+
+
+def test_kept_out_cells_are_obstacles_the_path_keeps_the_mpcs_margin_from(box_world, bounds):
+    """A disk kept out on the straight line: the path goes around it, its centre at least
+    ``sight_radius_m`` (base radius + the MPC's margin) from the disk; without it, straight on."""
+    mask = box_world(10.0, 8.0)
+    planner = GlobalPlanner(PlannerParams(), bounds.radius_m, sight_radius_m=bounds.radius_m + 0.1)
+    grid = planner.planning_grid(mask)
+    h, w = grid.data.shape
+    xs = grid.origin_x + (np.arange(w) + 0.5) * grid.resolution_m
+    ys = grid.origin_y + (np.arange(h) + 0.5) * grid.resolution_m
+    disk = xs[None, :] ** 2 + ys[:, None] ** 2 < 0.55**2
+    start, goal = (-3.0, 0.0), (3.0, 0.0)
+    nearest = lambda path: min(math.hypot(x, y) for x, y in path.points)  # noqa: E731
+    assert nearest(planner.plan(mask, start, goal)) < 0.2
+    around = planner.plan(mask, start, goal, keep_out=disk)
+    assert nearest(around) >= 0.55 + bounds.radius_m + 0.1 - grid.resolution_m
+    assert around.length < 6.0 + 1.5  # around, not far away
+    with pytest.raises(ValueError, match="keep-out cells of shape"):
+        planner.plan(mask, start, goal, keep_out=disk[:-1])
+    wall = np.zeros_like(disk)
+    wall[:, w // 2] = True  # kept out across the whole hall: no way around
+    with pytest.raises(PlanningError, match="no path|no free path"):
+        planner.plan(mask, start, goal, keep_out=wall)

@@ -20,7 +20,7 @@ from social_mpc_nav.navigator import (
 from social_mpc_nav.sim_direct import run_navigator
 from social_mpc_nav.social import PersonState
 
-from social_mpc_nav.config import ModeParams, PlannerParams
+from social_mpc_nav.config import ModeParams, NavConfig, PlannerParams
 
 DT = 0.1
 
@@ -325,6 +325,50 @@ def test_after_patience_s_the_robot_passes_someone_standing_past_a_doorway(confi
     assert out is not None and out.status == Status.UNREACHABLE, out
 
 
+def test_the_path_goes_around_someone_standing_past_a_doorway_where_a_way_around_exists(
+        config, bounds, box_world):
+    """Campaign episode 20385: past the doorway someone stands between the robot and the goal,
+    too close to the wall to pass on that side; the way round their other side is open. The
+    path keeps out of their space (``planner.keep_out``) and the robot goes round at once; with
+    the static path alone it heads for the gap, where the safety check stops it, and gives up."""
+    mask = box_world(10.0, 8.0, blocks=((0.65, -4.0, 0.75, -2.9), (0.65, -1.6, 0.75, 4.0)))
+    cost = Grid(obstacle_cost(mask.data, mask.resolution_m,
+                              bounds.radius_m + config.mpc.inflation_m),
+                mask.origin_x, mask.origin_y, mask.resolution_m)
+    person = PersonState(-0.3, -1.43, 0.0, id="p")
+    goal = Goal(Target.POSE, Mode.GO_TO, pose=(0.17, -0.52, 0.6))
+
+    def run(cfg, steps):
+        return run_navigator(
+            Navigator(cfg, bounds), (2.77, -2.65, math.pi), goal,
+            lambda t, pose: Observation(t, pose, {"p": person}, {}, mask, cost), steps, DT)
+
+    out, trace = run(config, 300)
+    assert out is not None and out.status == Status.SUCCEEDED, out
+    assert trace[-1][0] < 25.0  # the static path alone gives up after 15 s stuck (below)
+    assert closest(trace, person) - bounds.radius_m >= config.modes.intimate_radius_m
+    static_only = dataclasses.replace(config, planner=dataclasses.replace(config.planner,
+                                                                          keep_out=False))
+    out, _ = run(static_only, 600)
+    assert out is not None and out.status == Status.UNREACHABLE, out
+
+
+def test_a_path_through_someone_when_their_space_closes_every_way(config, bounds, box_world):
+    """Kept-out spaces are a preference: someone standing in the only doorway still leaves the
+    path through it (the robot waits there, as the safety check makes it), not no path."""
+    mask = box_world(10.0, 8.0, blocks=((-0.05, -4.0, 0.05, -0.6), (-0.05, 0.6, 0.05, 4.0)))
+    cost = Grid(obstacle_cost(mask.data, mask.resolution_m,
+                              bounds.radius_m + config.mpc.inflation_m),
+                mask.origin_x, mask.origin_y, mask.resolution_m)
+    person = PersonState(0.6, 0.0, math.pi, id="p")
+    obs = Observation(0.0, (-3.0, 0.0, 0.0), {"p": person}, {}, mask, cost)
+    nav = Navigator(config, bounds)
+    assert nav.start(Goal(Target.POSE, Mode.GO_TO, pose=(3.0, 0.0, 0.0)), obs) is None
+    assert nav._keep_out(obs, (3.0, 0.0)) is not None
+    nav._plan(obs, (3.0, 0.0))
+    assert nav.path is not None and nav.path.points[-1][0] == pytest.approx(3.0)
+
+
 def test_the_social_layer_leaves_out_walkers_and_the_person_at_the_goal(config, bounds, hall):
     cfg = dataclasses.replace(config, planner=dataclasses.replace(config.planner,
                                                                   people_slowdown=8.0))
@@ -353,3 +397,5 @@ def test_bad_patience_and_planner_params_are_rejected():
         PlannerParams(people_slowdown=-1.0)
     with pytest.raises(ValueError, match="planner.people_sight_level"):
         PlannerParams(people_sight_level=0.0)
+    with pytest.raises(ValueError, match="planner.keep_out: 1 must be true or false"):
+        NavConfig.from_params({"planner": {"keep_out": 1}})

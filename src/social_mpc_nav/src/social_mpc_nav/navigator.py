@@ -706,10 +706,13 @@ class Navigator:
     def _stops_clear(self, obs: Observation, v: float, w: float) -> bool:
         """Whether the base, holding (v, w) for two control periods (the command's latency) and
         then braking at its deceleration along the same arc, keeps its edge ``safety_margin_m``
-        from the static and seen obstacles (or, already closer, does not go deeper). The MPC's own
+        from the static and seen obstacles (or, already closer, does not go deeper), and its
+        centre out of the safety disks of `_move_ok` (or no deeper into one). The MPC's own
         collision term is a soft cost sampled every ``mpc.dt_s``: at full speed it let the base
-        cut the end of a wall at a doorway."""
+        cut the end of a wall at a doorway, and `_move_ok`'s two periods ahead let it follow a
+        walker at 1 m/s into them when they stopped at a doorway (campaign episode 20336)."""
         x, y, th = obs.robot
+        disks = [(cx, cy, reach, math.hypot(cx - x, cy - y)) for cx, cy, reach in self._disks(obs)]
         react_s = 2.0 / self.cfg.node.rate_hz
         brake_s = abs(v) / self.bounds.accel_lin
         # F_obs = r - d: above this value the edge is within safety_margin_m of an obstacle
@@ -724,6 +727,10 @@ class Navigator:
             th += dt * scale * w
             if obs.obstacles.value(x, y, 1.0) > limit:
                 return False
+            for cx, cy, reach, now in disks:
+                d = math.hypot(cx - x, cy - y)
+                if d < reach and d < now:
+                    return False
         return True
 
     def _inside_intimate(self, obs: Observation) -> bool:
@@ -739,11 +746,13 @@ class Navigator:
         now_c, next_c = obs.obstacles.value(x, y, 1.0), obs.obstacles.value(nx, ny, 1.0)
         if next_c > inflation and next_c > now_c:
             return False
-        r = self.cfg.modes.intimate_radius_m + self.bounds.radius_m
-        disks = [(p.x, p.y, r) for p in obs.people.values()]
-        disks += [(g.cx, g.cy, g.radius_m + self.bounds.radius_m) for g in self._all_groups(obs)]
-        for cx, cy, reach in disks:
+        for cx, cy, reach in self._disks(obs):
             d_next = math.hypot(cx - nx, cy - ny)
             if d_next < reach and d_next < math.hypot(cx - x, cy - y):
                 return False
         return True
+
+    def _disks(self, obs: Observation) -> list[tuple[float, float, float]]:
+        """(x, y, reach) the robot's centre stays out of: everyone's intimate space and every
+        group's o-space, each grown by the base radius."""
+        return self._still_disks(list(obs.people.values()), self._all_groups(obs))

@@ -174,7 +174,7 @@ def test_kept_out_cells_are_obstacles_the_path_keeps_the_mpcs_margin_from(box_wo
     assert nearest(planner.plan(mask, start, goal)) < 0.2
     around = planner.plan(mask, start, goal, keep_out=disk)
     assert nearest(around) >= 0.55 + bounds.radius_m + 0.1 - grid.resolution_m
-    assert around.length < 6.0 + 1.5  # around, not far away
+    assert around.length_m < 6.0 + 1.5  # around, not far away
     with pytest.raises(ValueError, match="keep-out cells of shape"):
         planner.plan(mask, start, goal, keep_out=disk[:-1])
     wall = np.zeros_like(disk)

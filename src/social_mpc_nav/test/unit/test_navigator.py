@@ -298,6 +298,26 @@ def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_a_wall
     assert nav._safety(wide, v, 0.0) == v
 
 
+def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_someones_space(
+        config, bounds, hall):
+    """Campaign episode 20336: the robot followed a walker at 1 m/s, 1 m behind, and they
+    stopped at a doorway. Two control periods ahead stay out of their intimate space, but the
+    brake from full speed takes 0.5 m more: the speed drops so that it stops outside it; far
+    enough behind, or beside them, full speed stays."""
+    nav = Navigator(config, bounds)
+    v, reach = bounds.v_max, config.modes.intimate_radius_m + bounds.radius_m
+
+    def at(gap, lateral=0.0):
+        person = PersonState(reach + gap, lateral, 0.0, id="p")
+        return Observation(0.0, (0.0, 0.0, 0.0), {"p": person}, {}, *hall)
+
+    assert nav._move_ok(at(0.3), v)  # the next move alone keeps out of their space
+    assert 0.0 < nav._safety(at(0.3), v, 0.0) < v
+    assert nav._safety(at(1.0), v, 0.0) == v
+    assert nav._safety(at(0.3, lateral=reach + 0.05), v, 0.0) == v  # passing beside them
+    assert nav._safety(at(0.05), v, 0.0) == 0.0
+
+
 def test_after_patience_s_the_robot_passes_someone_standing_past_a_doorway(config, bounds,
                                                                            box_world):
     """Campaign episodes 20094 and 20117: someone stands a metre past the doorway, facing it. The

@@ -19,6 +19,8 @@ algorithms:
     target_update_interval: 2000
     exploration_fraction: 0.1
     exploration_final_eps: 0.05
+    mirror: true           # replay a random half of each batch left-right mirrored (grid rows
+                           # reversed, people's vy, goal angle and w negated); --set mirror=false
   ddqn: *dqn
   d3qn: *dqn
   a2c:

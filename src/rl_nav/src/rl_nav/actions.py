@@ -26,6 +26,18 @@ def discrete_actions() -> np.ndarray:
     )
 
 
+def mirrored_actions() -> np.ndarray:
+    """(28,) int64: ``mirrored_actions()[i]`` is the action with the same v and the opposite w
+    (the left-right mirror image of action i; 7 i_v + i_w -> 7 i_v + (6 - i_w), since the w
+    table is symmetric). An involution: mirroring twice gives i back."""
+    table = discrete_actions()
+    out = np.empty(len(table), np.int64)
+    for i, (v, w) in enumerate(table):
+        (match,) = np.flatnonzero((table[:, 0] == v) & (table[:, 1] == -w))
+        out[i] = match
+    return out
+
+
 def discrete_to_velocity(index: int) -> tuple[float, float]:
     """The (v, w) of discrete action ``index`` (what ``model.predict`` returns for a Discrete)."""
     index = int(index)

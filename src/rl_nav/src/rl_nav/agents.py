@@ -7,6 +7,10 @@ changing only what differs:
   network prefers (van Hasselt et al. 2016), which curbs DQN's overestimation from taking a max
   over noisy estimates; everything else in ``train()`` is SB3 2.9's DQN.train.
 * ``D3QN`` is DDQN with a dueling Q-network, Q = V + A - mean(A) (Wang et al. 2016), by default.
+
+``MirroredDictReplayBuffer`` (the DQN family's ``mirror`` option in train.yaml) replays a random
+half of each sampled batch as its left-right mirror image: navigation among people has no
+preferred side, so Q(s, a) = Q(mirror(s), mirror(a)).
 """
 
 from __future__ import annotations
@@ -18,14 +22,17 @@ import torch as th
 from gymnasium import spaces
 from stable_baselines3 import A2C, DDPG, DQN, PPO, SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.buffers import DictReplayBuffer
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, create_mlp
-from stable_baselines3.common.type_aliases import PyTorchObs
+from stable_baselines3.common.type_aliases import DictReplayBufferSamples, PyTorchObs
 from stable_baselines3.dqn.policies import CnnPolicy, DQNPolicy, MultiInputPolicy, QNetwork
 from torch import nn
 from torch.nn import functional as F
 
+from rl_nav.actions import N_DISCRETE_ACTIONS, mirrored_actions
 from rl_nav.encoder import NavigationEncoder
+from rl_nav.observation import mirror_goal, mirror_grid
 
 
 class DDQN(DQN):
@@ -147,6 +154,49 @@ class D3QN(DDQN):
         "CnnPolicy": DuelingCnnPolicy,
         "MultiInputPolicy": DuelingMultiInputPolicy,
     }
+
+
+class MirroredDictReplayBuffer(DictReplayBuffer):
+    """SB3's DictReplayBuffer whose samples have a random half (``fraction``) mirrored left-right.
+
+    A mirrored transition has both observations mirrored (`rl_nav.observation.mirror_grid`:
+    the grid's rows (y, lateral) reversed and the people's vy channel(s) ``negate`` negated;
+    the goal angle negated) and the action replaced by its mirror (same v, opposite w:
+    `rl_nav.actions.mirrored_actions`); reward and done are kept (every reward term is
+    symmetric). The mirroring happens at sampling, not at storage: storing a mirrored copy of
+    every transition would double the buffer's memory (a transition holds two grids, 3.3 GB per
+    100k) or halve how far back it reaches, while a flip of the sampled batch costs about 1 ms
+    per gradient step. Each stored transition is replayed in either form, evenly.
+    """
+
+    def __init__(self, *args: Any, negate: tuple[int, ...] | list[int] = (3,),
+                 fraction: float = 0.5, grid_key: str = "grid", goal_key: str = "goal",
+                 **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        if not (isinstance(self.action_space, spaces.Discrete)
+                and self.action_space.n == N_DISCRETE_ACTIONS):
+            raise ValueError(f"mirroring needs the {N_DISCRETE_ACTIONS} discrete (v, w) actions,"
+                             f" got {self.action_space}")
+        if not 0.0 <= fraction <= 1.0:
+            raise ValueError(f"fraction {fraction} outside [0, 1]")
+        self.negate, self.fraction = tuple(int(c) for c in negate), float(fraction)
+        self.grid_key, self.goal_key = grid_key, goal_key
+        self.action_map = th.as_tensor(mirrored_actions(), device=self.device)
+
+    def _get_samples(self, batch_inds: np.ndarray, env: Any = None  # type: ignore[override]
+                     ) -> DictReplayBufferSamples:
+        samples = super()._get_samples(batch_inds, env)
+        n = len(batch_inds)
+        chosen = np.random.permutation(n)[: int(round(self.fraction * n))]  # SB3 seeds np.random
+        if len(chosen) == 0:
+            return samples
+        rows = th.as_tensor(chosen, device=self.device)
+        for obs in (samples.observations, samples.next_observations):
+            obs[self.grid_key][rows] = mirror_grid(obs[self.grid_key][rows], self.negate)
+            obs[self.goal_key][rows] = mirror_goal(obs[self.goal_key][rows])
+        actions = samples.actions.clone()
+        actions[rows] = self.action_map[actions[rows].long()].to(actions.dtype)
+        return samples._replace(actions=actions)
 
 
 ALGORITHMS: dict[str, type[BaseAlgorithm]] = {

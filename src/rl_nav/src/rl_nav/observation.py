@@ -16,6 +16,12 @@ centre, ``size_m`` square at ``resolution_m``):
 ``"goal"`` float32 (distance_m clipped to ``max_goal_distance_m``, angle_rad in [-pi, pi]) of a
 point in the robot frame: the global path's current waypoint (``observation.goal: waypoint``,
 the point the social MPC steers to as well) or the final goal (``final``).
+
+The left-right mirror image of an observation (`mirror_observation`, the DQN family's replay
+augmentation): the world reflected across the robot's heading line (y -> -y in the robot frame)
+is the grid's rows reversed (row i is y = -size/2 + (i + 0.5) resolution, symmetric about the
+base), the lateral velocity channel 3 negated (vy -> -vy; vx, the obstacles and the discs keep
+their values) and the goal angle negated; the distance stays.
 """
 
 from __future__ import annotations
@@ -29,6 +35,39 @@ from social_mpc_nav.grid import Grid
 from spring_common.people import wrap_angle
 
 from rl_nav.env_config import ObservationConfig
+
+
+def lateral_channels(config: ObservationConfig) -> tuple[int, ...]:
+    """The grid channels whose sign flips in the mirror image: the people's vy (channel 3)."""
+    return (3,) if config.velocity_channels else ()
+
+
+def mirror_grid(grid, negate: Sequence[int] = (3,)):
+    """The mirror image of a (..., C, H, W) grid (numpy array or torch tensor; a new one):
+    rows (y) reversed, channels ``negate`` negated."""
+    if hasattr(grid, "flip"):  # torch
+        out = grid.flip(-2)
+    else:
+        out = np.flip(grid, -2).copy()
+    for c in negate:
+        out[..., c, :, :] = -out[..., c, :, :]
+    return out
+
+
+def mirror_goal(goal):
+    """The mirror image of (..., 2) (distance, angle) goals: the angle negated (a new array)."""
+    out = goal.clone() if hasattr(goal, "clone") else np.array(goal, copy=True)
+    out[..., 1] = -out[..., 1]
+    return out
+
+
+def mirror_observation(obs: dict, negate: Sequence[int] = (3,), grid_key: str = "grid",
+                       goal_key: str = "goal") -> dict:
+    """The mirror image of a dict observation (see the module docstring); other keys kept."""
+    out = dict(obs)
+    out[grid_key] = mirror_grid(obs[grid_key], negate)
+    out[goal_key] = mirror_goal(obs[goal_key])
+    return out
 
 
 class ObservationBuilder:

@@ -29,13 +29,16 @@ from stable_baselines3.common.logger import configure
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 
-from rl_nav.agents import ALGORITHMS, action_kind, encoder_policy_kwargs
+from rl_nav.agents import ALGORITHMS, MirroredDictReplayBuffer, action_kind, encoder_policy_kwargs
 from rl_nav.env_config import EnvConfig, load_env_config
+from rl_nav.observation import lateral_channels
 from rl_nav.policy import write_settings
 from rl_nav.scenarios import ScenarioConfig
 
 DEFAULT_TRAIN_CONFIG = Path(__file__).resolve().parents[2] / "config" / "train.yaml"
 MONITOR_KEYS = ("is_success", "collisions")
+# the algorithms whose replay can be mirrored (`mirror` in their train.yaml section)
+MIRRORED = frozenset({"dqn", "ddqn", "d3qn"})
 
 
 def load_train_config(path: str | Path | None = None) -> dict[str, Any]:
@@ -81,6 +84,22 @@ def hyperparameters(algo: str, train_config: Mapping[str, Any],
     return kwargs
 
 
+def replay_buffer_settings(algo: str, mirror: bool, env_config: EnvConfig) -> dict[str, Any]:
+    """The replay buffer's keyword arguments for the DQN family: the mirrored buffer (`mirror`
+    true) or SB3's own (None: a resumed checkpoint's saved class is replaced either way)."""
+    if algo not in MIRRORED:
+        if mirror:
+            raise ValueError(f"mirror: only the DQN family ({', '.join(sorted(MIRRORED))}) "
+                             f"mirrors its replay, not {algo}")
+        return {}
+    if not isinstance(mirror, bool):
+        raise ValueError(f"mirror: true or false, got {mirror!r}")
+    if not mirror:
+        return {"replay_buffer_class": None, "replay_buffer_kwargs": None}
+    return {"replay_buffer_class": MirroredDictReplayBuffer,
+            "replay_buffer_kwargs": {"negate": lateral_channels(env_config.observation)}}
+
+
 def train(algo: str, steps: int, seed: int, out: str | Path, n_envs: int = 1,
           env_config: EnvConfig | str | Path | None = None,
           train_config: Mapping[str, Any] | None = None,
@@ -110,6 +129,7 @@ def train(algo: str, steps: int, seed: int, out: str | Path, n_envs: int = 1,
     kind = action_kind(algo)
     hyper = hyperparameters(algo, train_config, overrides or {})
     encoder = hyper.pop("encoder", {}) or {}
+    buffer = replay_buffer_settings(algo, hyper.get("mirror", False), env_config)
     settings = {"seed": seed, "n_envs": n_envs, "steps": steps, "hyperparameters": hyper,
                 "encoder": encoder, "scenario": scenario_map}
     write_settings(out / "run.yaml", algo, kind, env_config, **settings)
@@ -117,10 +137,13 @@ def train(algo: str, steps: int, seed: int, out: str | Path, n_envs: int = 1,
     try:
         cls = ALGORITHMS[algo]
         if resume is not None:  # --set values override the checkpoint's own (SB3's load)
-            model = cls.load(resume, env=env, device="cpu", **dict(overrides or {}))
+            given = {k: v for k, v in (overrides or {}).items() if k != "mirror"}
+            model = cls.load(resume, env=env, device="cpu", **given, **buffer)
         else:
+            sb3_kwargs = {k: v for k, v in hyper.items() if k != "mirror"}  # mirror: the buffer
             model = cls("MultiInputPolicy", env, seed=seed, device="cpu", verbose=0,
-                        policy_kwargs=encoder_policy_kwargs(algo, **encoder), **hyper)
+                        policy_kwargs=encoder_policy_kwargs(algo, **encoder), **sb3_kwargs,
+                        **buffer)
         model.set_logger(configure(str(out), ["csv", "tensorboard"]))
         every = max(1, int(train_config.get("checkpoint_every", 50_000)) // n_envs)
         checkpoints = CheckpointCallback(every, str(out / "checkpoints"), name_prefix=algo)

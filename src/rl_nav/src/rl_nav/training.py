@@ -95,7 +95,7 @@ def replay_buffer_settings(algo: str, mirror: bool, env_config: EnvConfig) -> di
     if not isinstance(mirror, bool):
         raise ValueError(f"mirror: true or false, got {mirror!r}")
     if not mirror:
-        return {"replay_buffer_class": None, "replay_buffer_kwargs": None}
+        return {"replay_buffer_class": None, "replay_buffer_kwargs": {}}
     return {"replay_buffer_class": MirroredDictReplayBuffer,
             "replay_buffer_kwargs": {"negate": lateral_channels(env_config.observation)}}
 

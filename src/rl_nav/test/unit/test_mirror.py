@@ -156,7 +156,8 @@ def test_the_mirror_setting_picks_the_buffer_per_algorithm():
     mirrored = replay_buffer_settings("d3qn", True, env)["replay_buffer_class"]
     assert mirrored is MirroredDictReplayBuffer
     assert replay_buffer_settings("dqn", True, env)["replay_buffer_kwargs"] == {"negate": (3,)}
-    assert replay_buffer_settings("ddqn", False, env)["replay_buffer_class"] is None
+    assert replay_buffer_settings("ddqn", False, env) == {"replay_buffer_class": None,
+                                                           "replay_buffer_kwargs": {}}
     assert replay_buffer_settings("sac", False, env) == {}
     with pytest.raises(ValueError, match="only the DQN family"):
         replay_buffer_settings("sac", True, env)
@@ -181,5 +182,15 @@ def test_train_d3qn_with_mirroring_writes_a_checkpoint_that_evaluate_loads(tmp_p
     assert yaml.safe_load((off / "policy.yaml").read_text())["hyperparameters"]["mirror"] is False
     assert D3QN.load(off / "policy.zip", device="cpu").replay_buffer_class in (None,
                                                                                DictReplayBuffer)
+    # a resume follows the setting given now, whatever the checkpoint had
+    plain = tmp_path / "plain"
+    assert run_train(plain, env_yaml, "d3qn", 40, "--set", "mirror=false",
+                     "--resume", str(tmp_path / "policy.zip")) == 0
+    assert D3QN.load(plain / "policy.zip", device="cpu").replay_buffer_class in (
+        None, DictReplayBuffer)
+    again = tmp_path / "again"
+    assert run_train(again, env_yaml, "d3qn", 40, "--resume", str(off / "policy.zip")) == 0
+    assert D3QN.load(again / "policy.zip", device="cpu").replay_buffer_class is (
+        MirroredDictReplayBuffer)
     assert run_train(tmp_path / "sac", env_yaml, "sac", 40, "--set", "mirror=true") == 2
     assert "only the DQN family" in capsys.readouterr().err

@@ -77,6 +77,8 @@ class ScenarioConfig:
     person_radius_m: float = 0.25          # as the fake ARI's people (PeopleSimParams)
     robot_clearance_m: float = 0.1         # free space beyond the robot's radius at start/goal
     keep_passage: bool = True              # leave a way to the goal around everyone who stays put
+    # (and keep other groups off the goal); False draws exactly what the generator drew before
+    # 2026-12-24 (the perception data's scenes were drawn so)
     intimate_radius_m: float = ModeParams.intimate_radius_m  # ... outside their intimate space
     max_attempts: int = 100
 
@@ -375,7 +377,7 @@ class _Draw:
         angles = phase + 2 * math.pi * np.arange(size) / size
         spots = [centre + radius * np.array([math.cos(a), math.sin(a)]) for a in angles]
         saved_goal = self.goal_xy
-        if target:
+        if target or not self.cfg.keep_passage:  # off: as before 2026-12-24, anywhere
             self.goal_xy = centre + 100.0
         ok = all(self.person_ok(s) for s in spots) and all(
             math.dist(a, b) > 2 * self.cfg.person_radius_m for i, a in enumerate(spots)

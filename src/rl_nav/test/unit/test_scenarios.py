@@ -151,7 +151,7 @@ def test_no_group_stands_on_the_goal(radius):
     """Only the target group ignores the goal when placed: another group's members keep the
     distance anyone keeps from it."""
     for seed in range(20_000, 20_060):
-        s = generate_scenario(seed, radius, ScenarioConfig(keep_passage=False))
+        s = generate_scenario(seed, radius)
         members = {m for g in s.world.groups if g.id != s.target_id for m in g.members}
         for p in s.world.people:
             if p.id in members:

@@ -285,9 +285,11 @@ def script_scene(seed: int, params: SceneParams, robot_radius_m: float,
     """
     rng = np.random.default_rng([seed, 0x5CE7E])
     lo, hi = params.background_people if background else (0, 0)
+    # keep_passage off: the camera's scenes need no way to a goal, and the shipped networks'
+    # data were drawn with the generator as it was before the passage rule
     scenario = generate_scenario(rng, robot_radius_m,
                                  replace(ScenarioConfig(), n_people=(lo, hi),
-                                         goal_weights={"pose": 1.0}))
+                                         goal_weights={"pose": 1.0}, keep_passage=False))
     spec = scenario.spec
     spec.pop("places", None)
     x, y, yaw = spec["robot"]["pose"]

@@ -226,7 +226,7 @@ def _build(cls, section: str, values: Mapping):
         elif isinstance(default, str):
             if not isinstance(value, str):
                 raise ValueError(f"{section}.{name}: {value!r} must be a string")
-        elif isinstance(default, int) and not isinstance(default, bool):
+        elif isinstance(default, int):
             if isinstance(value, bool) or not isinstance(value, int):
                 raise ValueError(f"{section}.{name}: {value!r} must be an integer")
         else:

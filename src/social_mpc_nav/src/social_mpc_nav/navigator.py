@@ -589,16 +589,27 @@ class Navigator:
     def _at_the_end(self, obs: Observation, final: tuple[float, ...]) -> set[str]:
         """The JOIN target (person or group members) and the people whose personal space at
         ``final`` exceeds ``release_level``."""
-        goal = self.goal
         none = social.pack_groups([], 1)
         out = {pid for pid, p in obs.people.items()
                if social.social_cost(np, np.array([final[0]]), np.array([final[1]]),
                                      social.pack_people([p], 1, self.cfg.social.sitting_scale),
                                      none, self.cfg.social)[0] > self.cfg.modes.release_level}
-        if self._needs_approach(goal):
-            out |= ({goal.target_id} if goal.target == Target.PERSON
-                    else set(obs.groups.get(goal.target_id, ())))
-        return out
+        return out | self._join_target(obs)
+
+    def _join_target(self, obs: Observation) -> set[str]:
+        """The ids of the JOIN target (the person, or the group's members); none otherwise."""
+        goal = self.goal
+        if not self._needs_approach(goal):
+            return set()
+        return ({goal.target_id} if goal.target == Target.PERSON
+                else set(obs.groups.get(goal.target_id, ())))
+
+    def _standing(self, obs: Observation, leave_out: set[str]) -> tuple[list, list]:
+        """The people standing still (slower than ``still_speed_mps``) and the groups, but
+        none of ``leave_out`` (nor a group with one of them)."""
+        still = [p for pid, p in obs.people.items() if pid not in leave_out
+                 and math.hypot(p.vx, p.vy) < self.cfg.modes.still_speed_mps]
+        return still, [g for g in self._all_groups(obs) if not leave_out & set(g.members)]
 
     def _social_layer(self, obs: Observation) -> np.ndarray | None:
         """F_soc for the global path (`GlobalPlanner.plan`): the spaces of the people standing
@@ -608,10 +619,7 @@ class Navigator:
         cfg = self.cfg
         if cfg.planner.people_slowdown <= 0.0 or self.goal.mode == Mode.FOLLOW:
             return None
-        end = self._at_the_end(obs, self.final or self.goal.pose)
-        still = [p for pid, p in obs.people.items() if pid not in end
-                 and math.hypot(p.vx, p.vy) < cfg.modes.still_speed_mps]
-        groups = [g for g in self._all_groups(obs) if not end & set(g.members)]
+        still, groups = self._standing(obs, self._at_the_end(obs, self.final or self.goal.pose))
         if not still and not groups:
             return None
         grid = self.planner.planning_grid(obs.static_mask)
@@ -619,7 +627,7 @@ class Navigator:
             social.pack_people(still, max(len(still), 1), cfg.social.sitting_scale),
             social.pack_groups(groups, max(len(groups), 1), cfg.social.group_sigma_scale),
             cfg.social, grid.origin_x, grid.origin_y, grid.resolution_m, grid.data.shape)
-        inside = self._disk_cells(obs, self._still_disks(still, groups))
+        inside = self._disk_cells(obs, self._safety_disks(still, groups))
         layer[inside] = np.maximum(layer[inside], 1.0)
         return layer
 
@@ -630,28 +638,23 @@ class Navigator:
         safety check lets it, with the margin the MPC keeps from walls), but not the JOIN target's
         and none whose safety disk holds the robot or the goal already (someone walked up);
         None: nothing to keep out of (``planner.keep_out`` off, FOLLOW, nobody)."""
-        cfg, goal = self.cfg, self.goal
-        if not cfg.planner.keep_out or goal.mode == Mode.FOLLOW:
+        cfg = self.cfg
+        if not cfg.planner.keep_out or self.goal.mode == Mode.FOLLOW:
             return None
-        end: set[str] = set()
-        if self._needs_approach(goal):
-            end = ({goal.target_id} if goal.target == Target.PERSON
-                   else set(obs.groups.get(goal.target_id, ())))
-        still = [p for pid, p in obs.people.items() if pid not in end
-                 and math.hypot(p.vx, p.vy) < cfg.modes.still_speed_mps]
-        groups = [g for g in self._all_groups(obs) if not end & set(g.members)]
+        still, groups = self._standing(obs, self._join_target(obs))
         points, r, margin = (obs.robot[:2], goal_xy), self.bounds.radius_m, cfg.mpc.inflation_m
         disks = [(cx, cy, space + margin)
-                 for cx, cy, space in self._still_disks(still, groups, 0.0)
+                 for cx, cy, space in self._safety_disks(still, groups, 0.0)
                  if all(math.hypot(x - cx, y - cy) >= space + margin + r for x, y in points)]
         return self._disk_cells(obs, disks) if disks else None
 
-    def _still_disks(self, still: list, groups: list, robot_radius_m: float | None = None
-                     ) -> list[tuple[float, float, float]]:
-        """(x, y, reach) of the disks `_move_ok` keeps the robot's centre out of (with
-        ``robot_radius_m`` 0: the spaces themselves)."""
+    def _safety_disks(self, people: list, groups: list, robot_radius_m: float | None = None
+                      ) -> list[tuple[float, float, float]]:
+        """(x, y, reach) of the disks `_move_ok` keeps the robot's centre out of, around
+        ``people`` (intimate space) and ``groups`` (o-space), grown by ``robot_radius_m`` (default
+        the base radius; 0: the spaces themselves)."""
         r = self.bounds.radius_m if robot_radius_m is None else robot_radius_m
-        return ([(p.x, p.y, self.cfg.modes.intimate_radius_m + r) for p in still]
+        return ([(p.x, p.y, self.cfg.modes.intimate_radius_m + r) for p in people]
                 + [(g.cx, g.cy, g.radius_m + r) for g in groups])
 
     def _disk_cells(self, obs: Observation, disks: list) -> np.ndarray:
@@ -755,4 +758,4 @@ class Navigator:
     def _disks(self, obs: Observation) -> list[tuple[float, float, float]]:
         """(x, y, reach) the robot's centre stays out of: everyone's intimate space and every
         group's o-space, each grown by the base radius."""
-        return self._still_disks(list(obs.people.values()), self._all_groups(obs))
+        return self._safety_disks(list(obs.people.values()), self._all_groups(obs))

@@ -1,4 +1,9 @@
-"""spring_common.ros_node: a subscription that rospy left unconnected is connected again.
+"""spring_common.ros_node: connections that rospy leaves unmade, on both sides.
+
+Subscriber side (`SubscriptionRepair`): a subscription that rospy left unconnected is connected
+again. Publisher side (`SubscriberWait`): a one-off message waits for every listed subscriber to
+be connected, gives up once on a listed node that never connects, and the gesture server, which
+sends its trajectories so, refuses a motion whose controller nobody runs.
 
 rospy's registration race (see the module) cannot be provoked on demand; its outcome can: the
 subscriber has no connection to a publisher that the master lists, and rospy will not try again.
@@ -16,6 +21,7 @@ import threading
 from spring_common.testing import wait_for
 
 TOPIC = "/subscription_repair_test"
+GHOST = "/ghost_subscriber"  # registered with the master by hand, never connects
 
 
 def test_a_dropped_subscription_is_connected_again(ros_node, subscription_repair) -> None:  # noqa: ANN001
@@ -69,3 +75,74 @@ def test_an_unregistered_subscriber_is_not_connected(ros_node, subscription_repa
     finally:
         publisher.terminate()
         publisher.wait(10)
+
+
+def test_a_one_off_message_waits_for_the_listed_subscribers(ros_node) -> None:  # noqa: ANN001
+    import rosgraph
+    import rospy
+    from spring_common.ros_node import SubscriberWait
+    from std_msgs.msg import String
+
+    topic = f"{TOPIC}_once"
+    pub = rospy.Publisher(topic, String, queue_size=1)
+    master = rosgraph.Master(rospy.get_name())
+    echo = subprocess.Popen(["rostopic", "echo", "-n", "1", topic], stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    try:
+        wait_for(lambda: dict(master.getSystemState()[1]).get(topic), 30.0,
+                 f"rostopic echo subscribed to {topic}")  # fmt: skip
+        assert SubscriberWait(timeout_s=20.0).wait([pub]) == {}
+        assert pub.get_num_connections() == 1
+        pub.publish(String(data="once"))  # one message, not repeated: it must not be lost
+        out, _ = echo.communicate(timeout=20.0)
+        assert echo.returncode == 0 and "data: \"once\"" in out, out
+    finally:
+        echo.kill()
+        pub.unregister()
+
+
+def test_a_subscriber_that_never_connects_is_waited_for_once(ros_node) -> None:  # noqa: ANN001
+    import time
+
+    import rosgraph
+    import rospy
+    from spring_common.ros_node import SubscriberWait
+    from std_msgs.msg import String
+
+    topic = f"{TOPIC}_ghost"
+    pub = rospy.Publisher(topic, String, queue_size=1)
+    ghost = rosgraph.Master(GHOST)
+    ghost_api = "http://127.0.0.1:9/"  # nothing answers there
+    ghost.registerSubscriber(topic, "std_msgs/String", ghost_api)
+    try:
+        reach = SubscriberWait(timeout_s=0.5)
+        start = time.monotonic()
+        assert reach.wait([pub]) == {pub.resolved_name: {GHOST}}
+        assert time.monotonic() - start >= 0.5
+        start = time.monotonic()
+        assert reach.wait([pub]) == {}  # given up on: not waited for again
+        assert time.monotonic() - start < 0.4
+    finally:
+        ghost.unregisterSubscriber(topic, ghost_api)
+        pub.unregister()
+
+
+def test_a_gesture_whose_controller_nobody_runs_is_refused(ros_node, launch) -> None:  # noqa: ANN001
+    """The description and the gesture server without the fake ARI: no node subscribes to the
+    controllers' command topics, so a gesture ends at once, saying so."""
+    import actionlib
+    import rospy
+
+    from spring_nvb_msgs.msg import GestureAction, GestureGoal, GestureResult
+
+    launch("spring_bringup", "robot.launch")
+    launch("gesture_generation", "gesture.launch", co_speech="false")
+    client = actionlib.SimpleActionClient("/behaviour/gesture", GestureAction)
+    assert client.wait_for_server(rospy.Duration(60.0)), "no /behaviour/gesture"
+    client.send_goal(GestureGoal(name="wave"))
+    assert client.wait_for_result(rospy.Duration(10.0)), "no result"
+    result = client.get_result()
+    assert client.get_state() == actionlib.GoalStatus.ABORTED, client.get_goal_status_text()
+    assert result.error_code == GestureResult.OTHER_ERROR, result.message
+    assert result.message == ("nothing subscribes to /arm_right_controller/command: is the "
+                              "controller running? (nothing was sent)"), result.message

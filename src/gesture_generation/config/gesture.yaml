@@ -18,6 +18,9 @@ goal_tolerance_rad: 0.05              # every joint within this of the last poin
 path_tolerance_rad: 0.6               # abort with GOAL_NOT_REACHED if a joint is further off the trajectory (rad); 0 = off; default 0.6
 goal_time_tolerance_s: 1.5            # time after the trajectory's end to reach the goal (s); default 1.5
 joint_state_timeout_s: 0.5            # a joint not on /joint_states for longer is stale: the goal aborts (s); default 0.5
+controller_wait_s: 5.0                # before a motion's trajectories, wait this long at most for every node subscribed to
+                                      # the controllers' command topics to be connected (a trajectory sent before is lost;
+                                      # rospy's missed subscriptions are repaired within 4 s); none subscribed: OTHER_ERROR (s); default 5
 rate_hz: 20.0                         # tracking and feedback rate (Hz); default 20
 tf_timeout_s: 0.5                     # wait for a target's transform, or for a person to be fresh (s); default 0.5
 person_stale_s: 1.0                   # a person whose person_<id> frame is older is stale: INVALID_GOAL (s); default 1.0

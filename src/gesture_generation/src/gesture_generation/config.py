@@ -43,6 +43,7 @@ class GestureConfig:
     path_tolerance_rad: float = 0.6
     goal_time_tolerance_s: float = 1.5
     joint_state_timeout_s: float = 0.5
+    controller_wait_s: float = 5.0
     rate_hz: float = 20.0
     tf_timeout_s: float = 0.5
     person_stale_s: float = 1.0
@@ -69,6 +70,7 @@ class GestureConfig:
             "goal_tolerance_rad",
             "goal_time_tolerance_s",
             "joint_state_timeout_s",
+            "controller_wait_s",
             "rate_hz",
             "tf_timeout_s",
             "person_stale_s",

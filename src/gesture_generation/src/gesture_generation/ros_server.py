@@ -26,6 +26,7 @@ from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import JointState
 from spring_common.robot_model import Frames, RobotModel
 from spring_common.ros_action import start_server
+from spring_common.ros_node import SubscriberWait
 from spring_common.ros_ownership import PartClaims
 from spring_common.ros_people import PeopleListener
 from spring_common.ros_tf import TF_ERRORS, apply_transform
@@ -133,6 +134,7 @@ class GestureServer:
             c: rospy.Publisher(f"/{c}/command", JointTrajectory, queue_size=1) for c in self.groups
         }
         self._look_at = rospy.Publisher(config.look_at_topic, PointStamped, queue_size=1)
+        self._reach = SubscriberWait(config.controller_wait_s)
         self.joints = JointStates()
         self._joint_sub = rospy.Subscriber(
             "/joint_states", JointState, self.joints.on_message, queue_size=5
@@ -243,6 +245,10 @@ class GestureServer:
             rospy.logwarn("gesture: '%s' refused: %s", goal.name, failure.message)
             return Outcome(End.ABORTED, failure.code, failure.message, rospy.get_time() - started)
         self._claim(goal, motion)
+        unheard = self._unheard_controllers(motion)
+        if unheard:
+            rospy.logwarn("gesture: '%s' refused: %s", goal.name, unheard)
+            return Outcome(End.ABORTED, Code.OTHER_ERROR, unheard, rospy.get_time() - started)
         ended = interruption(goal, rospy.get_time() - started)
         if ended is not None:  # preempted or cancelled during the handover: nothing was sent
             return replace(ended, stop=Stop.NONE)
@@ -277,6 +283,17 @@ class GestureServer:
                     self._cv.wait(1.0 / self.cfg.rate_hz)
         self._hold(plan.joints)
         return Outcome(End.ABORTED, Code.OTHER_ERROR, "node shutting down")
+
+    def _unheard_controllers(self, motion: Motion) -> str:
+        """Waits until the motion's command topics reach their subscribers; '' when each one
+        has a subscriber, else what is missing (a trajectory published to none is lost)."""
+        used = [c for c, joints in self.groups.items() if set(joints) & set(motion.joints)]
+        self._reach.wait([self._commands[c] for c in used])
+        silent = [c for c in used if self._commands[c].get_num_connections() == 0]
+        if not silent:
+            return ""
+        topics = ", ".join(self._commands[c].resolved_name for c in silent)
+        return f"nothing subscribes to {topics}: is the controller running? (nothing was sent)"
 
     def _claim(self, goal: Goal, motion: Motion) -> None:
         """Claim the parts ``motion`` moves; wait for the gaze roles to yield the head and eyes."""

@@ -12,11 +12,17 @@ publisher, then rospy's TCPROS transport, as rospy's own connection thread does)
 it has not been connected to at two checks in a row (a connection being made now is left alone).
 It goes around rospy's queue on purpose: a list queued there could hide a newer one, which is the
 race itself.
+
+`SubscriberWait` is the publisher's side of the same race, for a message that is sent once and
+must not be lost (a gesture's trajectory): it waits until the publisher is connected to every
+node that the master lists as a subscriber of its topic.
 """
 
 from __future__ import annotations
 
+import time
 import xmlrpc.client
+from collections.abc import Sequence
 
 import rosgraph
 import rospy
@@ -94,6 +100,53 @@ class SubscriptionRepair:
             return self._master.lookupNode(node)
         except rosgraph.MasterError:
             return ""  # gone meanwhile
+
+
+class SubscriberWait:
+    """Waits, before a one-off message, until each publisher reaches its topic's subscribers.
+
+    A subscriber that the master lists but that is not connected yet would lose the message: a
+    gesture's first trajectory, sent while the controller's subscription is being made (a stack
+    starting, a controller respawned), never reaches the arm. A listed node that is still not
+    connected after ``timeout_s`` (a process killed without unregistering) is logged and not
+    waited for again while it stays unconnected.
+    """
+
+    def __init__(self, timeout_s: float, poll_s: float = 0.05) -> None:
+        self.timeout_s = timeout_s
+        self.poll_s = poll_s
+        self._master = rosgraph.Master(rospy.get_name())
+        self._given_up: set[tuple[str, str]] = set()  # (topic, node) not waited for again
+
+    def wait(self, publishers: Sequence[rospy.Publisher]) -> dict[str, set[str]]:
+        """Returns, per topic, the listed subscribers still unconnected (empty: all reached)."""
+        deadline = time.monotonic() + self.timeout_s
+        missing = self._unconnected(publishers)
+        while missing and time.monotonic() < deadline and not rospy.is_shutdown():
+            time.sleep(self.poll_s)
+            missing = self._unconnected(publishers)
+        for topic, nodes in missing.items():
+            rospy.logwarn(f"{topic}: {', '.join(sorted(nodes))} subscribed but did not connect "
+                          f"within {self.timeout_s:.1f} s; sending without waiting for them")
+            self._given_up |= {(topic, node) for node in nodes}
+        return missing
+
+    def _unconnected(self, publishers: Sequence[rospy.Publisher]) -> dict[str, set[str]]:
+        try:
+            _, subscriptions, _ = self._master.getSystemState()
+        except (OSError, xmlrpc.client.Error, rosgraph.MasterException):
+            return {}  # no master to ask: send as rospy would
+        listed = dict(subscriptions)
+        me = rospy.get_name()
+        missing = {}
+        for pub in publishers:
+            topic = pub.resolved_name
+            connected = {c.endpoint_id for c in list(pub.impl.connections)}  # subscribers' names
+            self._given_up -= {(topic, node) for node in connected}
+            waited = {n for n in listed.get(topic, ()) if (topic, n) not in self._given_up}
+            if waited - connected - {me}:
+                missing[topic] = waited - connected - {me}
+        return missing
 
 
 def init_node(name: str, repair_period_s: float = REPAIR_PERIOD_S, **kwargs: object

@@ -509,12 +509,13 @@ def test_each_node_killed_mid_task_respawns_and_the_stack_carries_on(stack) -> N
 
     import actionlib
     import rospy
+    from actionlib_msgs.msg import GoalStatusArray
     from spring_common.robot_model import BaseLimits
     from spring_common.ros_graph import node_pid
 
     from spring_nvb_msgs.msg import NavigateAction, NavigateGoal
 
-    manager, goals = stack
+    manager, _goals = stack
     limits = BaseLimits.from_params(rospy.get_param("/mobile_base_controller"))
     stop_s = limits.stop_time_s
 
@@ -556,14 +557,19 @@ def test_each_node_killed_mid_task_respawns_and_the_stack_carries_on(stack) -> N
     assert nav.wait_for_result(rospy.Duration(90.0)), "no result of the drive to x = -1.5 m"
     assert nav.get_state() == actionlib.GoalStatus.SUCCEEDED, nav.get_goal_status_text()
     see(manager, "p1")
-    with goals.lock:
-        waves_before = sum(g.name == "wave" for g in goals.gesture)
+    # gesture.py's goal, as the server reports it: this process's subscription to the status
+    # is long made, while one to the new client's goal topic could miss its only goal
+    cli_goals: set[str] = set()
+    status = rospy.Subscriber(
+        "/behaviour/gesture/status", GoalStatusArray,
+        lambda msg: cli_goals.update(s.goal_id.id for s in msg.status_list
+                                     if s.goal_id.id.startswith("/gesture_cli")))
     # the wave (7.3 s) and the drive (about 10 s) at once: gesture.py's start takes seconds
     wave = subprocess.Popen(["rosrun", "gesture_generation", "gesture.py", "wave"],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     start_greeting()
-    wait_for(lambda: sum(g.name == "wave" for g in goals.gesture) > waves_before, 30.0,
-             "gesture.py's wave sent")
+    wait_for(lambda: cli_goals, 30.0, "gesture.py's wave at the server")
+    status.unregister()
     wait_for(lambda: manager.speed() > 0.05, 30.0, "the robot driving towards p1")
     assert wave.poll() is None, f"the wave ended before the kill: {wave.communicate()[0]}"
     tasks = [t.kind for t in manager.plan("approach_and_greet").tasks]

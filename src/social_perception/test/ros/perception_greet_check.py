@@ -37,8 +37,12 @@ class TestLearnedGreet(unittest.TestCase):
             raise AssertionError(f"{err}; {PERSON}'s reason now: "
                                  f"{q.reason if q else 'not in the social state'!r}") from None
         self.assertRegex(p.reason, r"^learned willingness: greet \(p=[01]\.\d\d\)")
-        plan = wait_for(lambda: (s := manager.plan("approach_and_greet")).state != "idle" and s,
-                        30.0, "approach_and_greet started by warmup")
+        # for p7: the learned willingness may have said greet for someone already there while
+        # navigation was starting (a run that failed at once, leaving the plan "failed")
+        target = f"target={json.dumps(PERSON)}"
+        plan = wait_for(lambda: (s := manager.plan("approach_and_greet")).state != "idle"
+                        and target in s.arguments and s,
+                        30.0, f"approach_and_greet started by warmup for {PERSON}")
         warmup = manager.plan("warmup")
         self.assertIn(PERSON, warmup.explanation,
                       f"warmup: {warmup.explanation}; approach_and_greet: {plan.explanation}")

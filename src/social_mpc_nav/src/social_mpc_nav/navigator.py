@@ -58,6 +58,7 @@ if TYPE_CHECKING:
 
 SWEEP_DT_S = 0.05  # the safety check's time step along the stopping arc (s): 5 cm at 1 m/s
 SWEEP_TOLERANCE = 0.005  # F_obs's interpolation wobble along a wall (m): no stop driving beside it
+BLOCKED_AHEAD_M = 3.0  # the watchdog names whose space the path crosses this far ahead (m)
 
 
 class Status(IntEnum):
@@ -339,7 +340,8 @@ class Navigator:
         stuck_s = self.progress.update(final[:2], dist, obs.t_s)
         if goal.mode != Mode.FOLLOW and stuck_s > cfg.modes.stuck_timeout_s:
             return self._end(Status.UNREACHABLE, f"no progress towards {self._target_name()} for "
-                             f"{cfg.modes.stuck_timeout_s:.0f} s ({dist:.2f} m left)", dist)
+                             f"{cfg.modes.stuck_timeout_s:.0f} s ({dist:.2f} m left)"
+                             f"{self._in_the_way(obs, final)}", dist)
         pos_err = math.hypot(final[0] - obs.robot[0], final[1] - obs.robot[1])
         tol = (cfg.modes.join_tolerance_m if self._needs_approach(goal)
                else cfg.modes.goal_tolerance_m)
@@ -595,6 +597,33 @@ class Navigator:
                                      social.pack_people([p], 1, self.cfg.social.sitting_scale),
                                      none, self.cfg.social)[0] > self.cfg.modes.release_level}
         return out | self._join_target(obs)
+
+    def _in_the_way(self, obs: Observation, final: tuple[float, ...]) -> str:
+        """What the watchdog's message adds: whose space the safety check keeps the robot out of
+        (intimate space, a group's o-space), at the goal or on the next ``BLOCKED_AHEAD_M`` of
+        the path; '' if no one's (the static map, or the MPC's costs, hold it back)."""
+        leave_out = self._join_target(obs)
+        disks = {f"'{pid}'": self._safety_disks([p], [])[0] for pid, p in obs.people.items()
+                 if pid not in leave_out}
+        disks |= {f"group '{g.id}'": self._safety_disks([], [g])[0] for g in self._all_groups(obs)
+                  if not leave_out & set(g.members)}
+
+        def holding(points: np.ndarray) -> str:
+            """The names of the disks that hold one of ``points`` ((K, 2)), sorted."""
+            return ", ".join(sorted(name for name, (x, y, reach) in disks.items()
+                                    if np.any(np.hypot(*(points - (x, y)).T) < reach)))
+
+        at_goal = holding(np.array([final[:2]]))
+        if at_goal:
+            return f"; the goal is inside the space the robot keeps from {at_goal}"
+        if self.path is None or not len(self.path.points):
+            return ""
+        points = np.asarray(self.path.points, float)[:, :2]
+        start = int(np.argmin(np.hypot(*(points - obs.robot[:2]).T)))
+        ahead = points[start:]
+        along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(ahead, axis=0).T))])
+        blocking = holding(ahead[along <= BLOCKED_AHEAD_M])
+        return f"; held back by the space it keeps from {blocking}" if blocking else ""
 
     def _join_target(self, obs: Observation) -> set[str]:
         """The ids of the JOIN target (the person, or the group's members); none otherwise."""

@@ -343,6 +343,27 @@ def test_after_patience_s_the_robot_passes_someone_standing_past_a_doorway(confi
                                                                     patience_s=14.9))
     out, _ = run(patient)
     assert out is not None and out.status == Status.UNREACHABLE, out
+    # the path (through the doorway) crosses their space: the message says whose
+    assert out.message.endswith("; held back by the space it keeps from 'p'"), out.message
+
+
+def test_a_pose_goal_in_someones_intimate_space_gives_up_naming_them(config, bounds, box_world):
+    """The robot keeps its edge out of intimate space, so a pose 0.3 m from someone standing
+    there is never reached: the watchdog gives up and says whose space holds the goal."""
+    mask = box_world(10.0, 8.0)
+    cost = Grid(obstacle_cost(mask.data, mask.resolution_m,
+                              bounds.radius_m + config.mpc.inflation_m),
+                mask.origin_x, mask.origin_y, mask.resolution_m)
+    person = PersonState(2.0, 0.0, math.pi, id="p7")
+    goal = Goal(Target.POSE, Mode.GO_TO, pose=(1.7, 0.0, 0.0))
+    out, trace = run_navigator(
+        Navigator(config, bounds), (-2.0, 0.0, 0.0), goal,
+        lambda t, pose: Observation(t, pose, {"p7": person}, {}, mask, cost), 400, DT)
+    assert out is not None and out.status == Status.UNREACHABLE, out
+    assert out.message.startswith("no progress towards the pose for 15 s"), out.message
+    assert out.message.endswith("; the goal is inside the space the robot keeps from 'p7'"), (
+        out.message)
+    assert closest(trace, person) - bounds.radius_m >= config.modes.intimate_radius_m - 1e-6
 
 
 def test_the_path_goes_around_someone_standing_past_a_doorway_where_a_way_around_exists(
@@ -387,6 +408,14 @@ def test_a_path_through_someone_when_their_space_closes_every_way(config, bounds
     assert nav._keep_out(obs, (3.0, 0.0)) is not None
     nav._plan(obs, (3.0, 0.0))
     assert nav.path is not None and nav.path.points[-1][0] == pytest.approx(3.0)
+    # and the robot waits at the doorway until the watchdog gives up, saying who stands there
+    out, trace = run_navigator(Navigator(config, bounds), (-3.0, 0.0, 0.0),
+                               Goal(Target.POSE, Mode.GO_TO, pose=(3.0, 0.0, 0.0)),
+                               lambda t, pose: Observation(t, pose, {"p": person}, {}, mask, cost),
+                               400, DT)
+    assert out is not None and out.status == Status.UNREACHABLE, out
+    assert out.message.endswith("; held back by the space it keeps from 'p'"), out.message
+    assert closest(trace, person) - bounds.radius_m >= config.modes.intimate_radius_m - 1e-6
 
 
 def test_the_social_layer_leaves_out_walkers_and_the_person_at_the_goal(config, bounds, hall):

@@ -46,6 +46,12 @@ Keys and definitions:
   own displacement p_i - p_(i-1) took it towards that person (its component along the
   direction from p_(i-1) to them above ``still_linear_mps`` x dt_i). A walker who comes at a
   robot standing still, or passing by, counts in ``intimate_time_s`` only;
+- ``intimate_episode``, ``intimate_robot_episode``: 1 if the episode has any such step, 0 if not
+  (their mean: the share of episodes with an intrusion, and with one the robot brought about);
+- ``intimate_hunav_time_s``, ``intimate_hunav_robot_time_s``, ``intimate_hunav_robot_episode``:
+  the same by HuNavSim's definition of the distance (``hunav_evaluator``'s space intrusions): the
+  robot's edge to the person's *centre* (the centre distance minus the robot's radius only), the
+  distance that the MPC's safety check keeps >= 0.45 m;
 - ``jerk_linear_mps3``, ``jerk_angular_radps3``: the mean magnitude of the jerk d2v/dt2 (and
   d2w/dt2) of the executed velocities, resampled (linear interpolation) every
   ``jerk_dt_s`` = 0.2 s from t_0 to t_N: mean |v_(k+1) - 2 v_k + v_(k-1)| / jerk_dt_s^2 (m/s^3,
@@ -151,6 +157,14 @@ TABLE = (
     Metric("min_centre_distance_people_m", "min distance to people, centre to centre (m)"),
     Metric("intimate_time_s", "time in intimate space, < 0.45 m edge (s)"),
     Metric("intimate_robot_time_s", "... of which the robot moved towards them (s)"),
+    Metric("intimate_episode", "episodes with someone < 0.45 m edge to edge, rate", rate=True),
+    Metric("intimate_robot_episode", "... by the robot's own move, rate", rate=True),
+    Metric("intimate_hunav_time_s",
+           "time in intimate space as HuNavSim: < 0.45 m robot edge to person centre (s)"),
+    Metric("intimate_hunav_robot_time_s",
+           "... of which the robot moved towards them, HuNavSim (s)"),
+    Metric("intimate_hunav_robot_episode",
+           "episodes with such an intrusion by the robot's own move, rate", rate=True),
     Metric("personal_time_s", "time in personal space, < 1.2 m edge (s)"),
     Metric("social_time_s", "time in social space, < 3.6 m edge (s)"),
     Metric("ospace_intrusions", "group o-space intrusions (episodes with groups)"),
@@ -310,6 +324,11 @@ def episode_metrics(record: Any, params: MetricParams | None = None) -> dict[str
     entries = float(np.count_nonzero(inside[1:] & ~inside[:-1]) + int(inside[0]))
     robot_in = closing_in(xy, record.people_xy, record.robot_radius_m, record.people_radius_m,
                           t, p.intimate_m, p.still_linear_mps)
+    points = np.zeros_like(np.asarray(record.people_radius_m, float))  # HuNavSim: to the centre
+    _, hunav = nearest_distances(xy, record.people_xy, record.robot_radius_m, points)
+    hunav_in = hunav[1:] < p.intimate_m
+    hunav_robot_in = closing_in(xy, record.people_xy, record.robot_radius_m, points, t,
+                                p.intimate_m, p.still_linear_mps)
     sii = social_individual_index(xy, record.people_xy, p.sii_distance_m)
     v_max = float(record.max_linear_mps)
     straight_time = straight / v_max if v_max > 0 else math.nan
@@ -342,6 +361,11 @@ def episode_metrics(record: Any, params: MetricParams | None = None) -> dict[str
         "mean_centre_distance_people_m": finite_or_nan(centre, np.mean),
         "intimate_time_s": float(dt[end_edge < p.intimate_m].sum()),
         "intimate_robot_time_s": float(dt[robot_in].sum()),
+        "intimate_episode": float((end_edge < p.intimate_m).any()),
+        "intimate_robot_episode": float(robot_in.any()),
+        "intimate_hunav_time_s": float(dt[hunav_in].sum()),
+        "intimate_hunav_robot_time_s": float(dt[hunav_robot_in].sum()),
+        "intimate_hunav_robot_episode": float(hunav_robot_in.any()),
         "personal_time_s": float(dt[end_edge < p.personal_m].sum()),
         "jerk_linear_mps3": mean_jerk(t, vel[:, 0], p.jerk_dt_s),
         "jerk_angular_radps3": mean_jerk(t, vel[:, 1], p.jerk_dt_s),

@@ -103,7 +103,7 @@ def test_eval_writes_the_results_folder(tmp_path, capsys):
             if math.isfinite(low):  # the interval holds the mean (printed to 3 decimals)
                 assert low - 1e-3 <= mean <= high + 1e-3, (name, label)
         rates = [m.label for m in TABLE if m.rate]
-        assert len(rates) == 5
+        assert len(rates) == 8  # the outcomes, and the episodes with an intimate intrusion
         for label in rates:
             mean, low, high, n = table[label]
             assert n == 3 and 0 <= low <= mean <= high <= 1, (name, label)

@@ -128,6 +128,10 @@ def test_a_pass_near_a_person():
     assert other["intimate_time_s"] == pytest.approx(0.6)  # centre < 0.85: |x| < 0.287
     # the robot comes closer on the steps starting at x < 0: the ends x = -0.55 .. 0.05
     assert m["intimate_robot_time_s"] == pytest.approx(0.7)
+    assert m["intimate_episode"] == m["intimate_robot_episode"] == 1.0
+    # HuNavSim's distance, the robot's edge to the centre, is 0.8 - 0.3 = 0.5 at best: none
+    assert m["intimate_hunav_time_s"] == m["intimate_hunav_robot_time_s"] == 0.0
+    assert m["intimate_hunav_robot_episode"] == 0.0
 
 
 def test_intimate_space_the_robot_closes_and_the_one_a_walker_closes():
@@ -145,6 +149,23 @@ def test_intimate_space_the_robot_closes_and_the_one_a_walker_closes():
     m = episode_metrics(record(poses, people_xy=person, radii=[0.25]))
     assert m["intimate_time_s"] == pytest.approx(1.5)  # step ends x = 1.5, held to t = 2.9
     assert m["intimate_robot_time_s"] == pytest.approx(0.1)  # only the step 1.4 -> 1.5
+
+
+def test_intimate_space_by_hunavsims_distance_robot_edge_to_person_centre():
+    """The robot drives at 1 m/s to x = 1.3 and stops, 0.72 m from someone's centre: 0.42 m from
+    its edge to their centre (HuNavSim's intrusion, < 0.45), 0.17 m edge to edge."""
+    n = 30
+    xs = np.minimum(0.1 * np.arange(n), 1.3)
+    poses = np.column_stack([xs, np.zeros(n), np.zeros(n)])
+    person = np.tile([[2.02, 0.0]], (n, 1, 1))
+    m = episode_metrics(record(poses, people_xy=person, radii=[0.25]))
+    # edge to centre 1.72 - x < 0.45 from x = 1.3 on (step ends t = 1.3 .. 2.9: 17 steps)
+    assert m["intimate_hunav_time_s"] == pytest.approx(1.7)
+    assert m["intimate_hunav_robot_time_s"] == pytest.approx(0.1)  # the step 1.2 -> 1.3 only
+    assert m["intimate_hunav_robot_episode"] == 1.0
+    # edge to edge 1.47 - x < 0.45 from x = 1.1: the step ends 1.1 .. 1.3, then held
+    assert m["intimate_time_s"] == pytest.approx(1.9)
+    assert m["intimate_robot_time_s"] == pytest.approx(0.3)
 
 
 def test_absent_people_are_skipped_and_collisions_say_with_what():

@@ -14,8 +14,10 @@ Every scenario can be solved without entering anyone's intimate space or a group
 from the start to the goal is not placed. The passage is the free space the social MPC's safety
 check leaves the robot's centre: the walls' clearance, and disks of the intimate radius plus the
 robot's radius around each person who stays put and of the o-space radius plus the robot's
-radius around each group (the target person or group excepted: the robot goes to it). Walkers
-do not count: they move on.
+radius around each group (the target person or group excepted: the robot goes to it). A walker
+counts where their walk ends and they stay (a social-force walk to a goal, waypoints without a
+loop); one walking a loop moves on. Overtaking walkers walk on 1.2 m past the goal (0.5 m with
+``keep_passage`` off), so as not to stop on it.
 
 Example::
 
@@ -51,6 +53,7 @@ WALKS = ("crossing", "overtaking", "head_on")
 GOAL_KINDS = ("pose", "person", "group")
 WALL_M = 0.1
 MARGIN_M = 0.4  # keep people and furniture this far inside the outer walls
+OVERTAKE_PAST_GOAL_M = 1.2  # an overtaking walker's walk ends this far past the goal (keep_passage)
 
 
 @dataclass(frozen=True)
@@ -219,7 +222,9 @@ class _Draw:
         for _ in range(4 * max(n, 0)):  # a crowded room may not take everyone: bounded tries
             if n <= 0:
                 break
-            n -= self.add_role(self.choice(self.cfg.role_weights))
+            # a group takes at most the places left (keep_passage off: as before, any size)
+            n -= self.add_role(self.choice(self.cfg.role_weights),
+                               n if self.cfg.keep_passage else None)
         if kind != "pose":
             goal = self.join_pose(kind, target_id)
             self.goal_xy = np.array(goal[:2])
@@ -332,8 +337,8 @@ class _Draw:
         target = {self.target_id} | {m for g in self.groups if g["id"] == self.target_id
                                      for m in g["members"]}
         reach = self.cfg.intimate_radius_m + self.robot_r
-        disks = [(q["pose"][0], q["pose"][1], reach) for q in self.people
-                 if "motion" not in q and not (q["id"] in target and (
+        disks = [(*at, reach) for q in self.people if (at := stays_at(q)) is not None
+                 and not (q["id"] in target and (
                      not final or math.dist(q["pose"][:2], self.goal_xy) < reach))]
         for g in self.groups:
             if g["id"] != self.target_id:
@@ -390,17 +395,18 @@ class _Draw:
         self.groups.append({"id": gid, "members": members})
         return gid
 
-    def add_role(self, role: str) -> int:
-        """One person (or a group) of ``role``; returns how many people that was (0: skipped,
-        also when they would close the last passage to the goal: `passage_open`)."""
+    def add_role(self, role: str, room: int | None = None) -> int:
+        """One person (or a group of at most ``room``) of ``role``; returns how many people that
+        was (0: skipped, also when they would close the last passage to the goal:
+        `passage_open`)."""
         people, groups = len(self.people), len(self.groups)
-        added = self.place_role(role)
-        if added and role != "walking" and not self.passage_open():
+        added = self.place_role(role, room)
+        if added and not self.passage_open():
             del self.people[people:], self.groups[groups:]
             return 0
         return added
 
-    def place_role(self, role: str) -> int:
+    def place_role(self, role: str, room: int | None = None) -> int:
         r = self.cfg.person_radius_m
         if role == "seated":
             free = [c for c in self.chairs
@@ -415,6 +421,10 @@ class _Draw:
                 return 1
         if role == "group":
             size = int(self.rng.integers(self.cfg.group_size[0], self.cfg.group_size[1] + 1))
+            if room is not None:
+                size = min(size, room)
+                if size < 2:
+                    return 0
             for _ in range(20):
                 try:
                     self.add_group(self.point(), size)
@@ -449,7 +459,8 @@ class _Draw:
                 p, to = a, b
             elif walk == "overtaking":
                 p = self.inside(self.start - u * float(self.rng.uniform(1.0, 2.0)) + n * lateral)
-                to = self.inside(self.goal_xy + u * 0.5 + n * lateral)
+                ahead = OVERTAKE_PAST_GOAL_M if self.cfg.keep_passage else 0.5
+                to = self.inside(self.goal_xy + u * ahead + n * lateral)
                 motion = {"type": "social_force", "goal": to.tolist(),
                           "speed_mps": max(speed, 0.8)}
             else:
@@ -499,6 +510,19 @@ class _Draw:
             out["people"] = self.people
             out["groups"] = self.groups
         return out
+
+
+def stays_at(person: Mapping[str, Any]) -> tuple[float, float] | None:
+    """Where ``person`` (a world-file entry) ends up and stays: their pose if they stand or sit,
+    the end of a social-force walk or of waypoints without a loop; None on a loop."""
+    motion = person.get("motion")
+    if motion is None:
+        return float(person["pose"][0]), float(person["pose"][1])
+    if motion.get("type") == "social_force":
+        return float(motion["goal"][0]), float(motion["goal"][1])
+    if motion.get("type") == "waypoints" and not motion.get("loop", False):
+        return float(motion["waypoints"][-1][0]), float(motion["waypoints"][-1][1])
+    return None
 
 
 def social_state(person: Mapping[str, Any]) -> PersonState:

@@ -108,6 +108,15 @@ def test_standard_evaluation_set(radius):
     assert scenarios[7] == generate_scenario(EVALUATION_SEEDS[7], radius, EVALUATION_CONFIG)
 
 
+def walk_end(person):
+    """Where a walker stops and stays: the goal of a social-force walk, the last of waypoints
+    without a loop (None: standing, seated, or walking a loop)."""
+    motion = person.get("motion")
+    if motion is None or (motion["type"] == "waypoints" and motion.get("loop", False)):
+        return None
+    return tuple(motion["goal"] if motion["type"] == "social_force" else motion["waypoints"][-1])
+
+
 def blocked(scenario, radius):
     """Whether the start and the goal lie in different parts of the free space that the MPC's
     safety check leaves the robot's centre around everyone who stays put (written here from the
@@ -124,6 +133,7 @@ def blocked(scenario, radius):
     reach = cfg.intimate_radius_m + radius
     disks = [(p["pose"][0], p["pose"][1], reach) for p in scenario.spec["people"]
              if "motion" not in p and math.hypot(p["pose"][0] - gx, p["pose"][1] - gy) >= reach]
+    disks += [(*end, reach) for p in scenario.spec["people"] if (end := walk_end(p)) is not None]
     for g in scenario.world.groups:
         if g.id != scenario.target_id:
             o = GroupState.from_members(g.id, [states[m] for m in g.members])
@@ -145,6 +155,24 @@ def test_a_passage_stays_open_around_people_who_stay_put(radius):
     loose = ScenarioConfig(n_people=(12, 20), keep_passage=False)
     closed = [s for s in seeds if blocked(generate_scenario(s, radius, loose), radius)]
     assert len(closed) >= 5, closed
+
+
+def test_no_walk_ends_on_the_goal(radius):
+    """A walker who stops at the end of their walk stays there: no walk ends where the robot
+    could not reach the goal outside their intimate space (overtaking walkers used to stop 0.5
+    m past the goal). Without ``keep_passage``, as before, some do."""
+    reach = ScenarioConfig().intimate_radius_m + radius
+
+    def on_goal(config):
+        out = []
+        for seed in range(20_000, 20_080):
+            s = generate_scenario(seed, radius, config)
+            out += [(seed, p["id"]) for p in s.spec["people"] if (end := walk_end(p)) is not None
+                    and math.dist(end, s.goal[:2]) < reach - 0.05]  # the grid's cell
+        return out
+
+    assert on_goal(ScenarioConfig()) == []
+    assert len(on_goal(ScenarioConfig(keep_passage=False))) >= 3
 
 
 def test_no_group_stands_on_the_goal(radius):

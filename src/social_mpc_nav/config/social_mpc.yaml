@@ -72,7 +72,8 @@ modes:
   join_target_weight: 0.2   # ... to this fraction, so the robot can arrive (0..1], default 0.2
   release_level: 0.05       # ... as do (any mode) those whose personal space at the final pose
                             # exceeds this (1), default 0.05
-  stuck_timeout_s: 15.0     # no 0.1 m of progress for this long: UNREACHABLE (s), default 15
+  stuck_timeout_s: 30.0     # no 0.1 m of progress for this long: UNREACHABLE (s), default 30 (15 gave up in
+                            # crowds that clear: 13 of the campaign's 58 failures reached the goal with 30)
   patience_s: 5.0           # no progress for this long: everyone's space weakens to join_target_weight,
                             # so the robot passes by (outside intimate space) rather than wait for the
                             # watchdog; shorter than stuck_timeout_s (s), default 5

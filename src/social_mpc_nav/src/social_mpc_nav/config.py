@@ -145,7 +145,7 @@ class ModeParams:
     join_release_m: float = 1.0
     join_target_weight: float = 0.2
     release_level: float = 0.05
-    stuck_timeout_s: float = 15.0
+    stuck_timeout_s: float = 30.0
     patience_s: float = 5.0  # no progress this long: everyone's space weakens (join_target_weight)
     memory_s: float = 5.0
     still_memory_s: float = 30.0  # people standing still when last seen: kept this long

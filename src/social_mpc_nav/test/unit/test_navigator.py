@@ -334,13 +334,13 @@ def test_after_patience_s_the_robot_passes_someone_standing_past_a_doorway(confi
     def run(cfg):
         return run_navigator(Navigator(cfg, bounds), (-3.0, 0.0, 0.0), goal,
                              lambda t, pose: Observation(t, pose, {"p": person}, {}, mask, cost),
-                             400, DT)
+                             500, DT)
 
     out, trace = run(config)
     assert out is not None and out.status == Status.SUCCEEDED, out
     assert closest(trace, person) - bounds.radius_m >= config.modes.intimate_radius_m
-    patient = dataclasses.replace(config, modes=dataclasses.replace(config.modes,
-                                                                    patience_s=14.9))
+    patient = dataclasses.replace(config, modes=dataclasses.replace(
+        config.modes, patience_s=config.modes.stuck_timeout_s - 0.1))
     out, _ = run(patient)
     assert out is not None and out.status == Status.UNREACHABLE, out
     # the path (through the doorway) crosses their space: the message says whose
@@ -358,9 +358,10 @@ def test_a_pose_goal_in_someones_intimate_space_gives_up_naming_them(config, bou
     goal = Goal(Target.POSE, Mode.GO_TO, pose=(1.7, 0.0, 0.0))
     out, trace = run_navigator(
         Navigator(config, bounds), (-2.0, 0.0, 0.0), goal,
-        lambda t, pose: Observation(t, pose, {"p7": person}, {}, mask, cost), 400, DT)
+        lambda t, pose: Observation(t, pose, {"p7": person}, {}, mask, cost), 500, DT)
     assert out is not None and out.status == Status.UNREACHABLE, out
-    assert out.message.startswith("no progress towards the pose for 15 s"), out.message
+    assert out.message.startswith(
+        f"no progress towards the pose for {config.modes.stuck_timeout_s:.0f} s"), out.message
     assert out.message.endswith("; the goal is inside the space the robot keeps from 'p7'"), (
         out.message)
     assert closest(trace, person) - bounds.radius_m >= config.modes.intimate_radius_m - 1e-6
@@ -386,7 +387,7 @@ def test_the_path_goes_around_someone_standing_past_a_doorway_where_a_way_around
 
     out, trace = run(config, 300)
     assert out is not None and out.status == Status.SUCCEEDED, out
-    assert trace[-1][0] < 25.0  # the static path alone gives up after 15 s stuck (below)
+    assert trace[-1][0] < 25.0  # the static path alone gives up after 30 s stuck (below)
     assert closest(trace, person) - bounds.radius_m >= config.modes.intimate_radius_m
     static_only = dataclasses.replace(config, planner=dataclasses.replace(config.planner,
                                                                           keep_out=False))
@@ -412,7 +413,7 @@ def test_a_path_through_someone_when_their_space_closes_every_way(config, bounds
     out, trace = run_navigator(Navigator(config, bounds), (-3.0, 0.0, 0.0),
                                Goal(Target.POSE, Mode.GO_TO, pose=(3.0, 0.0, 0.0)),
                                lambda t, pose: Observation(t, pose, {"p": person}, {}, mask, cost),
-                               400, DT)
+                               500, DT)
     assert out is not None and out.status == Status.UNREACHABLE, out
     assert out.message.endswith("; held back by the space it keeps from 'p'"), out.message
     assert closest(trace, person) - bounds.radius_m >= config.modes.intimate_radius_m - 1e-6
@@ -440,8 +441,8 @@ def test_the_social_layer_leaves_out_walkers_and_the_person_at_the_goal(config, 
 
 
 def test_bad_patience_and_planner_params_are_rejected():
-    with pytest.raises(ValueError, match="modes.patience_s: 15.0 must be shorter"):
-        ModeParams(patience_s=15.0)
+    with pytest.raises(ValueError, match="modes.patience_s: 30.0 must be shorter"):
+        ModeParams(patience_s=30.0)
     with pytest.raises(ValueError, match="planner.people_slowdown"):
         PlannerParams(people_slowdown=-1.0)
     with pytest.raises(ValueError, match="planner.people_sight_level"):

@@ -603,10 +603,10 @@ class Navigator:
         (intimate space, a group's o-space), at the goal or on the next ``BLOCKED_AHEAD_M`` of
         the path; '' if no one's (the static map, or the MPC's costs, hold it back)."""
         leave_out = self._join_target(obs)
-        disks = {f"'{pid}'": self._safety_disks([p], [])[0] for pid, p in obs.people.items()
-                 if pid not in leave_out}
-        disks |= {f"group '{g.id}'": self._safety_disks([], [g])[0] for g in self._all_groups(obs)
-                  if not leave_out & set(g.members)}
+        people = {pid: p for pid, p in obs.people.items() if pid not in leave_out}
+        groups = [g for g in self._all_groups(obs) if not leave_out & set(g.members)]
+        names = [f"'{pid}'" for pid in people] + [f"group '{g.id}'" for g in groups]
+        disks = dict(zip(names, self._safety_disks(list(people.values()), groups), strict=True))
 
         def holding(points: np.ndarray) -> str:
             """The names of the disks that hold one of ``points`` ((K, 2)), sorted."""

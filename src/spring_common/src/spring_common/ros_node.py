@@ -143,9 +143,10 @@ class SubscriberWait:
             topic = pub.resolved_name
             connected = {c.endpoint_id for c in list(pub.impl.connections)}  # subscribers' names
             self._given_up -= {(topic, node) for node in connected}
-            waited = {n for n in listed.get(topic, ()) if (topic, n) not in self._given_up}
-            if waited - connected - {me}:
-                missing[topic] = waited - connected - {me}
+            unconnected = {n for n in listed.get(topic, ())
+                           if n != me and (topic, n) not in self._given_up} - connected
+            if unconnected:
+                missing[topic] = unconnected
         return missing
 
 

@@ -246,15 +246,7 @@ def true_people(obs: SimObservation) -> dict[str, PersonState]:
                               p.id) for p in obs.people}
 
 
-@dataclass
-class _SharedNavigator:
-    """A Navigator and the clock it has seen so far (s)."""
-
-    navigator: Navigator
-    clock_s: float = 0.0
-
-
-_NAVIGATORS: dict[tuple[NavConfig, RobotBounds], _SharedNavigator] = {}
+_NAVIGATORS: dict[tuple[NavConfig, RobotBounds], Navigator] = {}
 
 
 class MpcRunner:
@@ -263,10 +255,10 @@ class MpcRunner:
     One Navigator per configuration serves every episode and every runner of the process: its
     jitted solver compiles at its first solve (5-20 s on a busy 2-core machine), once. With a
     ``controller`` (e.g. `rl_nav.local_controller.RLController`, a policy as the RL Navigate
-    server runs it), the runner has a Navigator of its own around that controller. The
-    Navigator's clock runs on across episodes (each starts ``still_memory_s`` + 1 s after the last
-    one ended), so that its memory of people forgets the previous episode's, and an idle step
-    after each episode zeroes its last command, as the node's loop does between goals.
+    server runs it), the runner has a Navigator of its own around that controller. Each episode
+    starts with `Navigator.forget` and the clock at 0: nothing of the episode before carries
+    over (memory of people, last command, warm start), so an episode run alone, or in another
+    order, ends as it did in the campaign.
 
     Args:
         env: a SocialNavEnv: its `Simulation`, robot, termination rule and time limit are used.
@@ -282,12 +274,11 @@ class MpcRunner:
         self.bounds = RobotBounds.from_robot(env.limits, env.model.base_radius_m)
         key = (self.cfg, self.bounds)
         if controller is not None:
-            self._shared = _SharedNavigator(Navigator(self.cfg, self.bounds, controller))
+            self.navigator = Navigator(self.cfg, self.bounds, controller)
         else:
             if key not in _NAVIGATORS:
-                _NAVIGATORS[key] = _SharedNavigator(Navigator(self.cfg, self.bounds))
-            self._shared = _NAVIGATORS[key]
-        self.navigator = self._shared.navigator
+                _NAVIGATORS[key] = Navigator(self.cfg, self.bounds)
+            self.navigator = _NAVIGATORS[key]
         self.name = name
         self.margin_m = self.bounds.radius_m + self.cfg.mpc.inflation_m
         self.dt_s = 1.0 / self.cfg.node.rate_hz
@@ -296,6 +287,7 @@ class MpcRunner:
         """One episode on ``scenario``; the simulation is reset by ``env.reset(seed=seed)``."""
         env, cfg = self.env, self.cfg
         env.reset(seed=seed, options={"scenario": scenario})
+        self.navigator.forget()
         sim = env.sim
         mask = static_mask(scenario)
         static_cost = maps.static_obstacles(mask, self.margin_m)
@@ -331,8 +323,6 @@ class MpcRunner:
             elif state.t_s - t_map >= 1.0 / cfg.node.map_rate_hz - 1e-9:
                 obstacles, t_map = self._obstacles(sim, state, mask, static_cost), state.t_s
         self.navigator.cancel()
-        self.navigator.step(self._observe(sim, state, mask, obstacles))  # idle: command zeroed
-        self._shared.clock_s += state.t_s + max(cfg.modes.memory_s, cfg.modes.still_memory_s) + 1.0
         path = global_path(mask, scenario.start, scenario.goal, cfg, env.robot_radius_m)
         return rec.record(self.name, scenario, outcome, message, hit, self.dt_s,
                           env.robot_radius_m, env.cfg.termination.goal_tolerance_m, path)
@@ -352,5 +342,5 @@ class MpcRunner:
     def _observe(self, sim: Simulation, state: SimObservation, mask: Grid,
                  obstacles: Grid) -> Observation:
         groups = {g: tuple(m) for g, m in sim.people.groups().items()} if sim.people else {}
-        return Observation(self._shared.clock_s + state.t_s, tuple(state.pose_map),
+        return Observation(state.t_s, tuple(state.pose_map),
                            true_people(state), groups, mask, obstacles)

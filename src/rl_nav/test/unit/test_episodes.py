@@ -94,7 +94,23 @@ def test_the_mpc_stops_at_the_env_time_limit(mpc):
     assert set(runner.navigator.memory) == set(rec.people_ids)
     # the next episode, in an empty room, starts with a Navigator that remembers nobody
     runner.run(generate_scenario(3, short.robot_radius_m, EMPTY_ROOM))
-    assert not runner.navigator.memory and not runner.navigator.u_prev.any()
+    assert not runner.navigator.memory
+
+
+def test_an_episode_ends_the_same_run_alone_or_after_another(mpc):
+    """Nothing of one episode carries over to the next (memory of people, last command, warm
+    start, clock): a campaign's episode can be rerun alone."""
+    config = load_env_config()
+    config = replace(config, termination=replace(config.termination, max_steps=10))
+    runner = MpcRunner(SocialNavEnv(config=config))
+    first = evaluation_scenarios(1, runner.env.robot_radius_m)[0]  # p0-p4
+    other = generate_scenario(5, runner.env.robot_radius_m, ScenarioConfig(n_people=(10, 10)))
+    alone = runner.run(first, seed=1)
+    runner.run(other, seed=2)
+    again = runner.run(first, seed=1)
+    assert np.abs(alone.poses[-1, :2] - first.start[:2]).max() > 0.05  # it moved: a real check
+    assert np.array_equal(alone.poses, again.poses)
+    assert np.array_equal(alone.commands, again.commands)
 
 
 class Still:

@@ -236,6 +236,15 @@ class Navigator:
         self.goal = None
         self.controller.reset()
 
+    def forget(self) -> None:
+        """Back to the state of a new Navigator, but for the compiled solver: no goal, no last
+        command, no people or groups in memory (a new episode; the clock may start again)."""
+        self.cancel()
+        self._reset_goal_state()
+        self.u_prev = np.zeros(2)
+        self.memory.clear()
+        self.group_memory.clear()
+
     @property
     def last_problem(self) -> Problem | None:
         """The MPC's latest problem while a goal runs (the node's maps show its people); None

@@ -12,6 +12,7 @@ serves the built-in actions itself (``wait``, ``start_plan``, ``stop_plan``) and
 from __future__ import annotations
 
 import queue
+from collections import deque
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
@@ -19,6 +20,8 @@ from typing import Any, Protocol
 from interaction_manager.actions import ACTION_KINDS, ActionOutcome, ActionRequest
 from interaction_manager.executor import FAILED, RUNNING, STOPPED, SUCCEEDED, Event, PlanRun
 from interaction_manager.petri import Net, PlanError
+
+FINISHED_KEPT = 200  # ended runs kept for summaries: a robot running for days ends thousands
 
 
 class BehaviourPort(Protocol):
@@ -99,7 +102,8 @@ class PlanManager:
     def __init__(self, library: Mapping[str, Net], behaviours: BehaviourPort) -> None:
         self.library = dict(library)
         self.runs: dict[str, PlanRun] = {}
-        self.finished: list[PlanView] = []  # every run that ended, in order (for summaries)
+        # the latest FINISHED_KEPT runs that ended, oldest first (for summaries)
+        self.finished: deque[PlanView] = deque(maxlen=FINISHED_KEPT)
         self._behaviours = behaviours
         self._port = _RunPort(self)
         self._facts: dict[str, Any] = {}

@@ -7,7 +7,7 @@ import threading
 import pytest
 from interaction_manager.actions import ActionOutcome
 from interaction_manager.executor import Event
-from interaction_manager.manager import PlanManager
+from interaction_manager.manager import FINISHED_KEPT, PlanManager
 from interaction_manager.petri import PlanError, net_from_dict
 from interaction_manager.testing import StubBehaviours
 
@@ -73,6 +73,20 @@ def test_behaviour_outcome_delivered_from_another_thread():
     m.step(0.1)
     assert m.view("talker").state == "succeeded"
     assert m.finished[-1].name == "talker"
+
+
+def test_only_the_latest_finished_runs_are_kept():
+    """A robot running for days ends thousands of runs: the summaries' list stays bounded."""
+    stub = StubBehaviours()
+    m = PlanManager({"talker": plan("talker", [SAY])}, stub)
+    for i in range(FINISHED_KEPT + 5):
+        m.start("talker", now=float(i))
+        m.step(float(i))
+        stub.finish("say", message=f"run {i}")
+        m.step(i + 0.5)
+    assert len(m.finished) == FINISHED_KEPT
+    assert m.finished[-1].state == "succeeded" and m.view("talker").state == "succeeded"
+    assert m.finished[0].started_at == 5.0  # the oldest five were dropped
 
 
 def test_missing_capability_fails_the_plan_with_a_clear_message():

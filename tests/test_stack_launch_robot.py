@@ -38,6 +38,7 @@ def test_real_robot_keeps_the_stack_configuration_only():
     frames = yaml.safe_load((CONFIG / "frames.yaml").read_text())
     assert params["/robot/frames/base"] == frames["base"]
     assert "/robot/ownership/parts/head" in params
+    assert params["/robot/controllers/head_controller/joints"] == "head_"
     assert params["/world_file"].endswith("/worlds/waiting_room.yaml"), "the site's named places"
 
 

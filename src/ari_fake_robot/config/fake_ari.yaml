@@ -14,10 +14,6 @@ collision_report_period_s: 1.0  # while a collision lasts, ~collision and the lo
 look_at_timeout_s: 0.0          # eyes go back to rest this long after the last /robot_face/look_at (s); 0 = hold, default 0
 hold_timeline: false            # people stand still at their initial poses (perceived, published) and the world's
                                 # timeline waits until a message on ~start_timeline (std_msgs/Empty), default false
-controllers:                    # trajectory controllers: /<name>/command -> joints whose names start with the prefix
-  head_controller: head_
-  arm_left_controller: arm_left_
-  arm_right_controller: arm_right_
 initial_joints:                 # start positions (rad), clamped to the URDF limits; others start at 0 (clamped), default {}
   arm_left_2_joint: 0.1
   arm_left_4_joint: 0.1

@@ -1,13 +1,7 @@
 # Parameters of the gesture server (node gesture_server, private namespace). Units in the names.
 motions_param: /play_motion/motions   # where motions are read, per goal (play_motion's place); default /play_motion/motions
-controllers:                          # controller name -> prefix of its joints in the URDF; commands go to /<name>/command
-  arm_left_controller: arm_left_
-  arm_right_controller: arm_right_
-  head_controller: head_
-controller_parts:                     # controller -> the part of /robot/ownership it moves (claimed on /robot/claims
-  arm_left_controller: arm_left       # while a motion moves one of its joints); one entry per controller
-  arm_right_controller: arm_right
-  head_controller: head
+# the trajectory controllers (their joints, the part each moves) are the robot's: /robot/controllers
+# (spring_bringup/config/robot/controllers.yaml)
 busy_policy: preempt                  # a goal while another plays: preempt (default) it, or reject (CONTROLLER_BUSY)
 idle_motions: "alive_*"               # idle motions (fnmatch pattern on the name): one playing or waiting gives way at
                                       # once to a requested (non-idle) gesture, under either busy_policy; default "alive_*"

@@ -7,7 +7,7 @@ from gesture_generation.ros_server import GestureServer
 from spring_common.ros_node import init_node
 from spring_common.ros_ownership import PartClaims
 from spring_common.ros_people import PeopleListener
-from spring_common.ros_robot import load_frames, load_robot_model
+from spring_common.ros_robot import load_controllers, load_frames, load_robot_model
 
 from gesture_generation.config import GestureConfig
 
@@ -24,7 +24,8 @@ def main() -> None:
         stale_after_s=config.person_stale_s,
     )
     claims = PartClaims("gesture")  # /robot/ownership (spring_bringup robot.launch)
-    server = GestureServer(config, load_robot_model(), frames, claims, people, tf_buffer)
+    server = GestureServer(config, load_robot_model(), frames, claims, people, tf_buffer,
+                           load_controllers())
     server.check_library()
     server.start()
     rospy.loginfo("gesture: /behaviour/gesture and /play_motion ready")

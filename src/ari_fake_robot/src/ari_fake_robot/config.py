@@ -15,12 +15,6 @@ from ari_fake_robot.camera import CameraParams
 from ari_fake_robot.eyes import EyesConfig
 from ari_fake_robot.local_grid import LocalGridConfig
 
-DEFAULT_CONTROLLERS = {
-    "head_controller": "head_",
-    "arm_left_controller": "arm_left_",
-    "arm_right_controller": "arm_right_",
-}
-
 
 def _section(cls: type, data: Mapping[str, Any] | None, owner: str) -> Any:
     data = dict(data or {})
@@ -60,7 +54,6 @@ class FakeAriConfig:
     collision_report_period_s: float = 1.0
     look_at_timeout_s: float = 0.0
     hold_timeline: bool = False
-    controllers: Mapping[str, str] = field(default_factory=lambda: dict(DEFAULT_CONTROLLERS))
     initial_joints: Mapping[str, float] = field(default_factory=dict)
     local_grid: LocalGridConfig = field(default_factory=LocalGridConfig)
     eyes: EyesConfig = field(default_factory=EyesConfig)
@@ -79,10 +72,6 @@ class FakeAriConfig:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"{name}: {value!r} must be a finite number >= 0")
-        for controller, prefix in self.controllers.items():
-            if not isinstance(prefix, str) or not prefix:
-                raise ValueError(f"controllers.{controller}: {prefix!r} must be a joint-name "
-                                 "prefix such as 'head_'")
         for joint, value in self.initial_joints.items():
             if not isinstance(value, int | float) or not math.isfinite(value):
                 raise ValueError(f"initial_joints.{joint}: {value!r} must be a finite number")

@@ -32,7 +32,12 @@ from nav_msgs.msg import MapMetaData, OccupancyGrid, Odometry
 from sensor_msgs.msg import JointState
 from spring_common.robot_model import Frames, RobotModel
 from spring_common.ros_node import init_node
-from spring_common.ros_robot import load_base_limits, load_frames, load_robot_model
+from spring_common.ros_robot import (
+    load_base_limits,
+    load_controllers,
+    load_frames,
+    load_robot_model,
+)
 from spring_common.ros_tf import TF_ERRORS, apply_transform
 from spring_common.world import World, load_world
 from std_msgs.msg import Empty, String
@@ -94,7 +99,8 @@ class FakeAri:
         publisher_cls = self._people_publisher_class()
         self.sim = Simulation(
             SimulationConfig.from_fake_ari(config, people_config,
-                                           with_people=publisher_cls is not None),
+                                           with_people=publisher_cls is not None,
+                                           controllers=load_controllers()),
             model, load_base_limits(), frames, world, seed=config.seed,
             t0_s=rospy.Time.now().to_sec())
         grid = world.occupancy()

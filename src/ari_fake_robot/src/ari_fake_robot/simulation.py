@@ -43,12 +43,18 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from spring_common.robot_model import BaseLimits, Frames, RobotModel
+from spring_common.robot_model import (
+    DEFAULT_CONTROLLERS,
+    BaseLimits,
+    Frames,
+    RobotModel,
+    TrajectoryController,
+)
 from spring_common.world import World
 
 from ari_fake_robot.base import BaseSim, BaseSimConfig, Collision, Pose, StaticClearance
 from ari_fake_robot.camera import CameraFrame, CameraParams, HeadCamera
-from ari_fake_robot.config import DEFAULT_CONTROLLERS, FakeAriConfig
+from ari_fake_robot.config import FakeAriConfig
 from ari_fake_robot.eyes import Eyes, EyesConfig
 from ari_fake_robot.ground_truth import ClosestApproach, GroundTruth, TruePerson, social_labels
 from ari_fake_robot.joints import GoalReport, JointGroupSim
@@ -76,7 +82,9 @@ class SimulationConfig:
     rate_hz: float = 50.0
     odom_noise_linear: float = 0.0
     odom_noise_angular: float = 0.0
-    controllers: Mapping[str, str] = field(default_factory=lambda: dict(DEFAULT_CONTROLLERS))
+    # trajectory controller -> the prefix of its joints (/robot/controllers, controllers.yaml)
+    controllers: Mapping[str, str] = field(
+        default_factory=lambda: {n: c.joints for n, c in DEFAULT_CONTROLLERS.items()})
     initial_joints: Mapping[str, float] = field(default_factory=dict)
     local_grid: LocalGridConfig = field(default_factory=LocalGridConfig)
     eyes: EyesConfig = field(default_factory=EyesConfig)
@@ -89,12 +97,16 @@ class SimulationConfig:
 
     @classmethod
     def from_fake_ari(cls, config: FakeAriConfig, people: PeopleConfig | None = None,
-                      with_people: bool = True) -> SimulationConfig:
-        """The settings of the fake ARI node (``~`` and ``~people`` parameters)."""
+                      with_people: bool = True,
+                      controllers: Mapping[str, TrajectoryController] | None = None
+                      ) -> SimulationConfig:
+        """The settings of the fake ARI node (``~`` and ``~people`` parameters, the robot's
+        ``/robot/controllers``; their defaults where None)."""
         people = people if people is not None else PeopleConfig()
+        controllers = DEFAULT_CONTROLLERS if controllers is None else controllers
         return cls(rate_hz=config.rate_hz, odom_noise_linear=config.odom_noise_linear,
                    odom_noise_angular=config.odom_noise_angular,
-                   controllers=dict(config.controllers),
+                   controllers={name: c.joints for name, c in controllers.items()},
                    initial_joints=dict(config.initial_joints), local_grid=config.local_grid,
                    eyes=config.eyes, people_sim=people.sim, perception=people.perception,
                    people=with_people, camera=config.camera, publisher=people.publisher,

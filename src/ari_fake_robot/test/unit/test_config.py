@@ -20,7 +20,6 @@ def shipped(**overrides):
 def test_shipped_config_loads_with_its_defaults():
     cfg = FakeAriConfig.from_params(shipped(people={"sim": {}}))
     assert cfg.rate_hz == 50.0 and cfg.odom_noise_linear == 0.0
-    assert cfg.controllers["head_controller"] == "head_"
     assert cfg.local_grid.range_m == 5.0 and cfg.local_grid.unknown == -1
     assert cfg.eyes.max_yaw_rad == pytest.approx(0.35)
     assert cfg.hold_timeline is False
@@ -37,7 +36,7 @@ def test_shipped_config_loads_with_its_defaults():
     ({"local_grid": {"p_free": 0.7}}, "p_free < 0.5 < p_occupied"),
     ({"local_grid": {"unknown": 3}}, "unknown=3 must be -1 or 50"),
     ({"eyes": {"max_speed_radps": "x"}}, "eyes.max_speed_radps: 'x' must be a number"),
-    ({"controllers": {"head_controller": ""}}, "controllers.head_controller"),
+    ({"controllers": {"head_controller": "head_"}}, r"unknown parameter\(s\) \['controllers'\]"),
     ({"initial_joints": {"arm_left_2_joint": "up"}}, "initial_joints.arm_left_2_joint"),
     ({"world_file": ""}, "world_file: '' must name a world file"),
 ])

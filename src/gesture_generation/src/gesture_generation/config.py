@@ -12,7 +12,6 @@ from spring_common.people import FaceHeights
 from gesture_generation.planning import TrackingTolerances
 
 BUSY_POLICIES = ("preempt", "reject")
-PARTS = ("head", "eyes", "arm_left", "arm_right")  # of spring_common.ownership.PARTS
 
 
 @dataclass(frozen=True)
@@ -20,20 +19,6 @@ class GestureConfig:
     """Settings of the gesture server; see ``config/gesture.yaml`` for each field's meaning."""
 
     motions_param: str = "/play_motion/motions"
-    controllers: Mapping[str, str] = field(
-        default_factory=lambda: {
-            "arm_left_controller": "arm_left_",
-            "arm_right_controller": "arm_right_",
-            "head_controller": "head_",
-        }
-    )
-    controller_parts: Mapping[str, str] = field(
-        default_factory=lambda: {
-            "arm_left_controller": "arm_left",
-            "arm_right_controller": "arm_right",
-            "head_controller": "head",
-        }
-    )
     busy_policy: str = "preempt"
     idle_motions: str = "alive_*"
     rest_motion: str = "rest"
@@ -85,7 +70,7 @@ class GestureConfig:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"parameter {name}={value!r}: must be a finite number >= 0")
-        for name in ("controllers", "controller_parts", "pointing"):
+        for name in ("pointing",):
             value = getattr(self, name)
             if (
                 not isinstance(value, Mapping)
@@ -100,16 +85,6 @@ class GestureConfig:
                 raise ValueError(
                     f"parameter {name}={getattr(self, name)!r}: must be a non-empty string"
                 )
-        if set(self.controller_parts) != set(self.controllers):
-            raise ValueError(
-                f"parameter controller_parts={dict(self.controller_parts)!r}: must name the part "
-                f"of every controller, exactly {sorted(self.controllers)}"
-            )
-        bad = sorted(p for p in self.controller_parts.values() if p not in PARTS)
-        if bad:
-            raise ValueError(
-                f"parameter controller_parts: unknown parts {bad}; parts: {', '.join(PARTS)}"
-            )
         if not isinstance(self.face_height, Mapping) or set(self.face_height) != {
             "standing_m",
             "sitting_m",

@@ -14,7 +14,7 @@ watched for progress, deviation and the goal. The claim is released when the goa
 from __future__ import annotations
 
 import threading
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from functools import partial
 
@@ -24,7 +24,7 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import JointState
-from spring_common.robot_model import Frames, RobotModel
+from spring_common.robot_model import DEFAULT_CONTROLLERS, Frames, RobotModel, TrajectoryController
 from spring_common.ros_action import start_server
 from spring_common.ros_node import SubscriberWait
 from spring_common.ros_ownership import PartClaims
@@ -116,6 +116,7 @@ class GestureServer:
         claims: PartClaims,
         people: PeopleListener,
         tf_buffer: tf2_ros.Buffer,
+        controllers: Mapping[str, TrajectoryController] = DEFAULT_CONTROLLERS,
     ) -> None:
         self.cfg = config
         self.model = model
@@ -123,11 +124,12 @@ class GestureServer:
         self.claims = claims
         self.people = people
         self._tf = tf_buffer
-        self.groups = {c: model.joints_of_group(prefix) for c, prefix in config.controllers.items()}
+        self.groups = {c: model.joints_of_group(t.joints) for c, t in controllers.items()}
+        self.parts = {c: t.part for c, t in controllers.items()}
         empty = [c for c, joints in self.groups.items() if not joints]
         if empty:
             raise ValueError(
-                f"parameter controllers: no joint of the robot description matches "
+                f"/robot/controllers: no joint of the robot description matches "
                 f"the prefix of {empty}"
             )
         self._commands = {
@@ -298,7 +300,7 @@ class GestureServer:
     def _claim(self, goal: Goal, motion: Motion) -> None:
         """Claim the parts ``motion`` moves; wait for the gaze roles to yield the head and eyes."""
         parts = claimed_parts(
-            motion.joints, self.groups, self.cfg.controller_parts, goal.request.has_target
+            motion.joints, self.groups, self.parts, goal.request.has_target
         )
         self.claims.claim(parts, activity(goal.request))
         gaze = [p for p in parts if p in GAZE_PARTS]

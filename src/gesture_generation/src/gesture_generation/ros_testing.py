@@ -19,11 +19,12 @@ from dataclasses import dataclass
 import numpy as np
 import rospy
 from sensor_msgs.msg import JointState
+from spring_common.robot_model import DEFAULT_CONTROLLERS
 from trajectory_msgs.msg import JointTrajectory
 
 from spring_nvb_msgs.msg import PartClaim
 
-CONTROLLERS = ("arm_left_controller", "arm_right_controller", "head_controller")
+CONTROLLERS = tuple(DEFAULT_CONTROLLERS)  # /robot/controllers as robot.launch loads it
 
 
 # shoulders and elbows of both arms: what co-speech gestures move (co_speech.retarget)

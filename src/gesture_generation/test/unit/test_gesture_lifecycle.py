@@ -28,6 +28,7 @@ from gesture_generation.motions import load_motions_file
 from gesture_generation.planning import TrackingTolerances, plan_motion
 from gesture_generation.targets import FaceHeights, person_face
 from spring_common.people import Posture, TrackedPerson
+from spring_common.robot_model import DEFAULT_CONTROLLERS
 
 from gesture_generation.config import GestureConfig
 
@@ -37,10 +38,12 @@ INTERRUPTED = (
 )
 
 
+PARTS_OF = {c: t.part for c, t in DEFAULT_CONTROLLERS.items()}  # controller -> part
+
+
 @pytest.fixture(scope="module")
 def groups(model) -> dict[str, list[str]]:
-    cfg = GestureConfig()
-    return {c: model.joints_of_group(prefix) for c, prefix in cfg.controllers.items()}
+    return {c: model.joints_of_group(t.joints) for c, t in DEFAULT_CONTROLLERS.items()}
 
 
 def goal(goal_id: str, name: str, **fields) -> Goal:
@@ -126,14 +129,12 @@ def test_joints_of_no_controller_are_a_trajectory_error(groups) -> None:
     ],
 )
 def test_a_motion_claims_the_parts_it_moves(groups, name, has_target, parts) -> None:
-    cfg = GestureConfig()
-    assert claimed_parts(MOTIONS[name].joints, groups, cfg.controller_parts, has_target) == parts
+    assert claimed_parts(MOTIONS[name].joints, groups, PARTS_OF, has_target) == parts
 
 
 def test_alive_motions_leave_the_gaze_alone(groups) -> None:
-    cfg = GestureConfig()
     for name in (n for n in MOTIONS if n.startswith("alive_")):
-        parts = claimed_parts(MOTIONS[name].joints, groups, cfg.controller_parts, False)
+        parts = claimed_parts(MOTIONS[name].joints, groups, PARTS_OF, False)
         assert not {"head", "eyes"} & set(parts), (name, parts)
 
 
@@ -349,17 +350,7 @@ def test_an_unknown_or_stale_person_is_an_invalid_goal_naming_the_tracked_ones()
     ("params", "message"),
     [
         ({"idle_motions": ""}, "idle_motions=''"),
-        ({"controller_parts": {"head_controller": "head"}}, "controller_parts="),
-        (
-            {
-                "controller_parts": {
-                    "arm_left_controller": "arm_left",
-                    "arm_right_controller": "arm_right",
-                    "head_controller": "neck",
-                }
-            },
-            "unknown parts ['neck']",
-        ),
+        ({"controllers": {"head_controller": "head_"}}, "unknown parameters"),  # /robot's now
         ({"face_height": {"standing_m": 1.6}}, "face_height="),
         (
             {"face_height": {"standing_m": 1.6, "sitting_m": 1.2, "other_m": -1.0}},
@@ -378,5 +369,4 @@ def test_bad_lifecycle_parameters_are_named(params, message) -> None:
 def test_lifecycle_defaults() -> None:
     cfg = GestureConfig.from_params({})
     assert cfg.idle_motions == "alive_*"
-    assert cfg.controller_parts["head_controller"] == "head"
     assert cfg.face_heights == FaceHeights(1.6, 1.2, 1.4)

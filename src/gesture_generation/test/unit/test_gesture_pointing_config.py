@@ -66,12 +66,12 @@ def test_pointing_motion_goes_holds_and_returns(model) -> None:
 
 def test_config_defaults_and_errors() -> None:
     cfg = GestureConfig.from_params({})
-    assert cfg.busy_policy == "preempt" and "head_controller" in cfg.controllers
+    assert cfg.busy_policy == "preempt"
     with pytest.raises(ValueError, match=r"busy_policy='wait': allowed values are"):
         GestureConfig.from_params({"busy_policy": "wait"})
     with pytest.raises(ValueError, match=r"rate_hz=0: must be a finite number > 0"):
         GestureConfig.from_params({"rate_hz": 0})
     with pytest.raises(ValueError, match=r"unknown parameters \['rate'\]"):
         GestureConfig.from_params({"rate": 10})
-    with pytest.raises(ValueError, match=r"controllers=\{\}"):
-        GestureConfig.from_params({"controllers": {}})
+    with pytest.raises(ValueError, match=r"unknown parameters \['controllers'\]"):
+        GestureConfig.from_params({"controllers": {}})  # the robot's: /robot/controllers

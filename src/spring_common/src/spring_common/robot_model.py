@@ -249,6 +249,49 @@ class Frames:
         return cls(**params)
 
 
+@dataclass(frozen=True)
+class TrajectoryController:
+    """A joint trajectory controller of ``config/robot/controllers.yaml`` (``/robot/controllers``):
+    it takes trajectories on ``/<name>/command`` for the robot description's movable joints whose
+    names start with ``joints`` and moves the ``/robot/ownership`` part ``part``."""
+
+    joints: str
+    part: str
+
+
+DEFAULT_CONTROLLERS = {  # config/robot/controllers.yaml, for nodes started without robot.launch
+    "head_controller": TrajectoryController("head_", "head"),
+    "arm_left_controller": TrajectoryController("arm_left_", "arm_left"),
+    "arm_right_controller": TrajectoryController("arm_right_", "arm_right"),
+}
+
+
+def controllers_from_params(params: Mapping | None) -> dict[str, TrajectoryController]:
+    """The controllers of ``/robot/controllers`` (``{name: {joints, part}}``), checked; the
+    defaults where it is empty or missing."""
+    from spring_common.ownership import PARTS  # noqa: PLC0415 - ownership is not the model's
+
+    if not params:
+        return dict(DEFAULT_CONTROLLERS)
+    where = "controllers (/robot/controllers or controllers.yaml)"
+    if not isinstance(params, Mapping):
+        raise RobotModelError(f"{where}: {params!r} must map controller names to "
+                              "{joints: <prefix>, part: <part>}")
+    controllers = {}
+    for name, entry in params.items():
+        if not isinstance(entry, Mapping) or set(entry) != {"joints", "part"}:
+            raise RobotModelError(f"{where}: '{name}' must set exactly joints and part, "
+                                  f"got {entry!r}")
+        if not isinstance(entry["joints"], str) or not entry["joints"]:
+            raise RobotModelError(f"{where}: '{name}'.joints {entry['joints']!r} must be a "
+                                  "joint-name prefix such as 'head_'")
+        if entry["part"] not in PARTS:
+            raise RobotModelError(f"{where}: '{name}'.part {entry['part']!r} is not a part; "
+                                  f"parts: {', '.join(PARTS)}")
+        controllers[str(name)] = TrajectoryController(entry["joints"], entry["part"])
+    return controllers
+
+
 def _floats(text: str | None, default: Sequence[float], what: str) -> tuple[float, ...]:
     if text is None:
         return tuple(default)

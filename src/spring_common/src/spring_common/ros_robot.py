@@ -4,7 +4,13 @@ from __future__ import annotations
 
 import rospy
 
-from spring_common.robot_model import BaseLimits, Frames, RobotModel
+from spring_common.robot_model import (
+    BaseLimits,
+    Frames,
+    RobotModel,
+    TrajectoryController,
+    controllers_from_params,
+)
 
 
 def load_robot_model(param: str = "/robot_description") -> RobotModel:
@@ -24,3 +30,9 @@ def load_base_limits(namespace: str = "/mobile_base_controller") -> BaseLimits:
 
 def load_frames(namespace: str = "/robot/frames") -> Frames:
     return Frames.from_params(rospy.get_param(namespace, {}))
+
+
+def load_controllers(namespace: str = "/robot/controllers") -> dict[str, TrajectoryController]:
+    """The joint trajectory controllers (``config/robot/controllers.yaml``, robot.launch loads
+    it); their defaults where the parameter is not set."""
+    return controllers_from_params(rospy.get_param(namespace, {}))

@@ -7,7 +7,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from spring_common.robot_model import BaseLimits, Frames, RobotModel, RobotModelError
+from spring_common.robot_model import (
+    DEFAULT_CONTROLLERS,
+    BaseLimits,
+    Frames,
+    RobotModel,
+    RobotModelError,
+    controllers_from_params,
+)
 
 BRINGUP = Path(__file__).resolve().parents[3] / "spring_bringup"
 
@@ -77,3 +84,26 @@ def test_bad_configuration_is_named():
 def test_frames_from_shipped_yaml():
     frames = Frames.from_params(yaml.safe_load((BRINGUP / "config/robot/frames.yaml").read_text()))
     assert (frames.map, frames.odom, frames.base) == ("map", "odom", "base_footprint")
+
+
+def test_controllers_from_shipped_yaml_are_the_defaults():
+    """Nodes started without robot.launch use DEFAULT_CONTROLLERS: the same as the file."""
+    shipped = yaml.safe_load((BRINGUP / "config/robot/controllers.yaml").read_text())
+    assert controllers_from_params(shipped) == DEFAULT_CONTROLLERS
+    assert controllers_from_params({}) == DEFAULT_CONTROLLERS
+    model = RobotModel.from_urdf((BRINGUP / "urdf/ari.urdf").read_text())
+    for name, controller in DEFAULT_CONTROLLERS.items():
+        assert model.joints_of_group(controller.joints), name
+
+
+@pytest.mark.parametrize(("params", "message"), [
+    ({"head_controller": "head_"}, "'head_controller' must set exactly joints and part"),
+    ({"head_controller": {"joints": "head_"}}, "must set exactly joints and part"),
+    ({"head_controller": {"joints": "", "part": "head"}}, "joints '' must be a joint-name prefix"),
+    ({"head_controller": {"joints": "head_", "part": "neck"}}, "part 'neck' is not a part"),
+    (["head_controller"], "must map controller names"),
+])
+def test_bad_controllers_are_named(params, message):
+    with pytest.raises(RobotModelError, match=message) as caught:
+        controllers_from_params(params)
+    assert "/robot/controllers" in str(caught.value)

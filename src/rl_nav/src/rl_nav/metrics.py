@@ -483,7 +483,9 @@ def write_csv(path: str | Path, rows: Sequence[Mapping[str, Any]]) -> Path:
 
 
 def episode_row(record: Any, params: MetricParams | None = None) -> dict[str, Any]:
-    """One CSV row: the controller, the scenario's seed, how it ended, then `episode_metrics`."""
+    """One CSV row: the controller, the scenario's seed, how it ended and why (the message:
+    the watchdog's names whose space held the robot back), then `episode_metrics`."""
     return {"controller": record.controller, "scenario_seed": record.scenario_seed,
-            "outcome": record.outcome, "collided_with": record.collided_with or "",
+            "outcome": record.outcome, "message": record.message,
+            "collided_with": record.collided_with or "",
             "period_s": record.period_s, **episode_metrics(record, params)}

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import csv
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -195,6 +196,7 @@ def test_summaries_have_95_percent_intervals():
 def test_the_table_and_the_csv(tmp_path):
     recs = [record([[0, 0, 0], [1, 0, 0]]), record([[0, 0, 0], [0.5, 0, 0]], outcome="timeout",
                                                     goal=(2.0, 0.0, 0.0))]
+    recs[1] = replace(recs[1], message="60 s without reaching the goal (1.50 m left)")
     rows = [episode_row(r) for r in recs]
     table = markdown_table(rows, "test")
     assert table.startswith("### test (2 episodes)")
@@ -203,6 +205,7 @@ def test_the_table_and_the_csv(tmp_path):
     path = write_csv(tmp_path / "out" / "m.csv", rows)
     read = list(csv.DictReader(path.open()))
     assert [r["outcome"] for r in read] == ["success", "timeout"]
+    assert read[1]["message"] == "60 s without reaching the goal (1.50 m left)"  # why it ended
     assert float(read[0]["path_length_m"]) == 1.0 and read[1]["steps_to_goal"] == "nan"
 
 

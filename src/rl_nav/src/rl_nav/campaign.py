@@ -21,9 +21,9 @@ The results folder (`write_results`):
   percentile bootstrap for means, Wilson's score interval for rates: `metrics.summarise`);
 - ``summary.md``: those tables, the controllers side by side, the timing;
 - ``episodes.csv`` and ``episodes.json``: a row per controller and episode (the scenario's
-  make-up, the outcome and its message, every metric; JSON ``null`` for an undefined value) and, in the JSON,
-  ``meta`` (the command's settings; per controller its CPU and wall time, episodes per CPU
-  second);
+  make-up, the outcome and its message, every metric; JSON ``null`` for an undefined value)
+  and, in the JSON, ``meta`` (the command's settings; per controller its CPU and wall time,
+  episodes per CPU second);
 - ``distributions.png`` (every table metric, a box per controller), ``worst_<controller>.png``
   (the worst episodes over their maps: `worst_episodes`), ``success_vs_people.png`` (the
   success rate and its Wilson interval per bin of the number of people present).

@@ -397,7 +397,10 @@ def wilson_interval(successes: float, n: int) -> tuple[float, float]:
     phat, z2 = successes / n, Z95**2
     centre = (phat + z2 / (2 * n)) / (1 + z2 / n)
     half = Z95 * math.sqrt(phat * (1 - phat) / n + z2 / (4 * n * n)) / (1 + z2 / n)
-    return max(centre - half, 0.0), min(centre + half, 1.0)
+    # exactly 0 and 1 at the ends: rounding put 10 of 10 at [0.72, 0.99999...], below the rate
+    low = 0.0 if successes <= 0 else max(centre - half, 0.0)
+    high = 1.0 if successes >= n else min(centre + half, 1.0)
+    return low, high
 
 
 def bootstrap_interval(values: np.ndarray) -> tuple[float, float]:

@@ -188,6 +188,9 @@ def test_summaries_have_95_percent_intervals():
     assert math.isnan(summarise_values([5.0]).low)
     low, high = wilson_interval(0, 10)
     assert low == 0.0 and high == pytest.approx(0.2775, abs=1e-4)
+    # all or none: the interval holds the rate itself (the figure's error bars were negative)
+    assert all(wilson_interval(n, n)[1] == 1.0 and wilson_interval(0, n)[0] == 0.0
+               for n in range(1, 300))
     rate = summarise_values([1.0] * 9 + [0.0], rate=True)
     assert rate.mean == 0.9 and rate.low == pytest.approx(0.5958, abs=1e-4)
     assert summarise_values([]).n == 0

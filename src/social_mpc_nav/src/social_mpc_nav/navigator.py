@@ -33,7 +33,8 @@ until the progress watchdog gives up (``stuck_timeout_s``); progress restores th
 Safety: a step whose first predicted move would enter an obstacle margin deeper, or someone's
 intimate space, stops the forward motion; a speed from which the base could not stop short of an
 obstacle along its arc (two control periods of latency, then braking at its deceleration) is
-halved, quartered or zeroed; stale inputs stop the robot (the node aborts after a while).
+halved, quartered or zeroed, and where it is zeroed the robot turns in place towards the nearest
+heading clear ahead; stale inputs stop the robot (the node aborts after a while).
 """
 
 from __future__ import annotations
@@ -57,6 +58,9 @@ if TYPE_CHECKING:
     from social_mpc_nav.mpc import Problem
 
 SWEEP_DT_S = 0.05  # the safety check's time step along the stopping arc (s): 5 cm at 1 m/s
+# headings the safety check looks at, either side, when every arc of the MPC's command is
+# refused: the robot turns in place towards the nearest one clear ahead (rad)
+TURN_CANDIDATES_RAD = tuple(0.1 * k for k in range(1, 9))
 SWEEP_TOLERANCE = 0.005  # F_obs's interpolation wobble along a wall (m): no stop driving beside it
 BLOCKED_AHEAD_M = 3.0  # the watchdog names whose space the path crosses this far ahead (m)
 
@@ -388,7 +392,7 @@ class Navigator:
                              f"command ({v}, {w}); stopped", dist)
         v, w = self.bounds.clamp(v, w)  # the safety check predicts with a feasible speed
         v = self._guide_limit(obs, v)
-        v = self._safety(obs, v, w)
+        v, w = self._safety(obs, v, w)
         return self._command(v, w, dist, phase="moving")
 
     # -- helpers ---------------------------------------------------------------------------
@@ -725,24 +729,41 @@ class Navigator:
             return min(v, self.cfg.modes.guide_slow_factor * self.bounds.v_max)
         return v
 
-    def _safety(self, obs: Observation, v: float, w: float) -> float:
-        """The forward speed: the command's if the robot could still stop short of the
-        obstacles along its arc (`_stops_clear`), else the largest of its half and quarter that
-        can, else zero; zero too if the next move goes into someone's intimate space or into a
-        group's o-space (the members' circle: the MPC's disk there is a soft cost); inside
-        someone's intimate space (they walked up to the robot), a slow step back when that
-        leaves it."""
+    def _safety(self, obs: Observation, v: float, w: float) -> tuple[float, float]:
+        """The command the base may take: the MPC's (v, w) if the robot could still stop short
+        of the obstacles along its arc (`_stops_clear`), else the largest of its half and
+        quarter speed that can, else no forward speed and a turn in place towards the nearest
+        heading clear ahead (`_turn_to_clear`). No forward speed either if the next move goes
+        into someone's intimate space or into a group's o-space (the members' circle: the MPC's
+        disk there is a soft cost); inside someone's intimate space (they walked up to the
+        robot), a slow step back when that leaves it.
+
+        The turn matters at a door jamb: the MPC's smooth obstacle cost held the robot on a
+        heading whose arc grazed the jamb's corner, refused each period, until the watchdog
+        gave up (campaign episode 20366)."""
         if v == 0.0:
-            return v
+            return v, w
         if self._move_ok(obs, v):
             for scale in (1.0, 0.5, 0.25):
                 if self._stops_clear(obs, scale * v, w):
-                    return scale * v
-            return 0.0
+                    return scale * v, w
+            return 0.0, self._turn_to_clear(obs, v, w)
         back = 0.5 * self.bounds.v_min
         if back < 0.0 and self._inside_intimate(obs) and self._move_ok(obs, back):
-            return back
-        return 0.0
+            return back, w
+        return 0.0, w
+
+    def _turn_to_clear(self, obs: Observation, v: float, w: float) -> float:
+        """The turn rate, in place, towards the nearest heading from which a quarter of ``v``
+        straight ahead stops clear (`_stops_clear`); ``w`` if none within a quarter turn."""
+        x, y, th = obs.robot
+        for turn in TURN_CANDIDATES_RAD:
+            for signed in sorted((turn, -turn), key=lambda t: -t * w):  # the MPC's side first
+                ahead = replace(obs, robot=(x, y, th + signed))
+                if self._stops_clear(ahead, 0.25 * v, 0.0):
+                    return float(np.clip(self.cfg.modes.rotate_gain * signed,
+                                         -self.bounds.omega_max, self.bounds.omega_max))
+        return w
 
     def _stops_clear(self, obs: Observation, v: float, w: float) -> bool:
         """Whether the base, holding (v, w) for two control periods (the command's latency) and

@@ -258,9 +258,9 @@ def test_the_safety_stop_keeps_the_robot_out_of_a_groups_o_space(config, bounds,
     nav = Navigator(config, bounds)
     alone = Observation(0.0, (x, 0.0, 0.0), {p.id: p for p in members}, {}, *hall)
     group = Observation(0.0, (x, 0.0, 0.0), {p.id: p for p in members}, {"g": ("a", "b")}, *hall)
-    assert nav._safety(alone, 0.5, 0.0) == 0.5  # two people, no group: the gap is free
-    assert nav._safety(group, 0.5, 0.0) == 0.0  # a group: its o-space is not
-    assert nav._safety(group, -0.2, 0.0) == -0.2  # backing out of it is
+    assert nav._safety(alone, 0.5, 0.0)[0] == 0.5  # two people, no group: the gap is free
+    assert nav._safety(group, 0.5, 0.0)[0] == 0.0  # a group: its o-space is not
+    assert nav._safety(group, -0.2, 0.0)[0] == -0.2  # backing out of it is
 
 
 def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_a_wall(
@@ -277,13 +277,13 @@ def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_a_wall
     at = lambda th: Observation(0.0, (x, 0.0, th), {}, {}, mask, cost)  # noqa: E731
     v = bounds.v_max
     assert nav._move_ok(at(0.0), v)  # the first move alone is clear
-    assert nav._safety(at(0.0), v, 0.0) == pytest.approx(0.5 * v)
-    assert nav._safety(at(math.pi / 2), v, 0.0) == v  # along the wall
-    assert nav._safety(at(0.0), v, bounds.omega_max) == v  # the arc bends away in time
-    assert nav._safety(at(math.pi), v, 0.0) == v  # away from it
+    assert nav._safety(at(0.0), v, 0.0)[0] == pytest.approx(0.5 * v)
+    assert nav._safety(at(math.pi / 2), v, 0.0)[0] == v  # along the wall
+    assert nav._safety(at(0.0), v, bounds.omega_max)[0] == v  # the arc bends away in time
+    assert nav._safety(at(math.pi), v, 0.0)[0] == v  # away from it
     close = Observation(0.0, (1.0 - bounds.radius_m - 0.05, 0.0, 0.0), {}, {}, mask, cost)
-    assert nav._safety(close, v, 0.0) == 0.0
-    assert nav._safety(close, -0.2, 0.0) == -0.2  # backing away from it
+    assert nav._safety(close, v, 0.0)[0] == 0.0
+    assert nav._safety(close, -0.2, 0.0)[0] == -0.2  # backing away from it
     # grazing: passing a wall's end with the edge 2 cm from it, as the map's distance field
     # measures it (the fake ARI's exact clearance may be less: the cells blur the wall's end)
     end = box_world(8.0, 6.0, blocks=((1.0, -3.0, 1.2, 0.0),))
@@ -293,9 +293,30 @@ def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_a_wall
     graze = Observation(0.0, (0.5, 0.27, 0.0), {}, {}, end, end_cost)
     assert end_cost.value(1.1, 0.27, 1.0) == pytest.approx(
         config.mpc.inflation_m - 0.02, abs=0.01)
-    assert nav._safety(graze, v, 0.0) < v
+    assert nav._safety(graze, v, 0.0)[0] < v
     wide = Observation(0.0, (0.5, 0.6, 0.0), {}, {}, end, end_cost)
-    assert nav._safety(wide, v, 0.0) == v
+    assert nav._safety(wide, v, 0.0)[0] == v
+
+
+def test_refused_ahead_at_a_door_jamb_the_robot_turns_towards_a_clear_heading(
+        config, bounds, box_world):
+    """Campaign episode 20366: beside a wall's end, inside the obstacle margin by the map's
+    cells, the MPC held a heading whose every arc the safety check refused, and the robot stood
+    in the doorway until the watchdog gave up. Now it turns in place towards the nearest
+    heading clear ahead (here along the wall), even against the MPC's own turn, and goes on."""
+    mask = box_world(8.0, 6.0, blocks=((-0.05, -3.0, 0.05, -0.5),))  # its end at (0, -0.5)
+    cost = Grid(obstacle_cost(mask.data, mask.resolution_m,
+                              bounds.radius_m + config.mpc.inflation_m),
+                mask.origin_x, mask.origin_y, mask.resolution_m)
+    x, y, th = 0.202, -0.288, -2.3  # facing the wall's side, past its end
+    nav = Navigator(config, bounds)
+    v, w = nav._safety(Observation(0.0, (x, y, th), {}, {}, mask, cost), 0.2, -0.3)
+    assert v == 0.0 and w > 0.0  # no arc ahead is clear: it turns, the other way than asked
+    clear = th + w / config.modes.rotate_gain  # the heading it turns to
+    assert nav._safety(Observation(0.0, (x, y, clear), {}, {}, mask, cost), 0.2, 0.0)[0] > 0.0
+    # out in the open nothing changes: the MPC's command as it is
+    assert nav._safety(Observation(0.0, (x + 1.0, y, th), {}, {}, mask, cost), 0.2, -0.3) == (
+        0.2, -0.3)
 
 
 def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_someones_space(
@@ -312,10 +333,10 @@ def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_someon
         return Observation(0.0, (0.0, 0.0, 0.0), {"p": person}, {}, *hall)
 
     assert nav._move_ok(at(0.3), v)  # the next move alone keeps out of their space
-    assert 0.0 < nav._safety(at(0.3), v, 0.0) < v
-    assert nav._safety(at(1.0), v, 0.0) == v
-    assert nav._safety(at(0.3, lateral=reach + 0.05), v, 0.0) == v  # passing beside them
-    assert nav._safety(at(0.05), v, 0.0) == 0.0
+    assert 0.0 < nav._safety(at(0.3), v, 0.0)[0] < v
+    assert nav._safety(at(1.0), v, 0.0)[0] == v
+    assert nav._safety(at(0.3, lateral=reach + 0.05), v, 0.0)[0] == v  # passing beside them
+    assert nav._safety(at(0.05), v, 0.0)[0] == 0.0
 
 
 def test_after_patience_s_the_robot_passes_someone_standing_past_a_doorway(config, bounds,

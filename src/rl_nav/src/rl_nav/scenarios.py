@@ -11,10 +11,11 @@ the same generator, so this stays deterministic.
 
 Every scenario can be solved without entering anyone's intimate space or a group's o-space
 (``keep_passage``): a person standing or seated, or a group, that would close the last passage
-from the start to the goal is not placed. The passage is the free space the social MPC's safety
-check leaves the robot's centre: the walls' clearance, and disks of the intimate radius plus the
-robot's radius around each person who stays put and of the o-space radius plus the robot's
-radius around each group (the target person or group excepted: the robot goes to it). A walker
+from the start to the goal is not placed. The passage is the free space the social navigation
+leaves the robot's centre: the walls' clearance, and disks of the intimate radius plus the
+robot's radius and the MPC's margin (``passage_margin_m``, the margin the global path keeps from
+those spaces) around each person who stays put, and of the o-space radius plus the same around
+each group (the target person or group excepted: the robot goes to it). A walker
 counts where their walk ends and they stay (a social-force walk to a goal, waypoints without a
 loop); one walking a loop moves on. Overtaking walkers walk on 1.2 m past the goal (0.5 m with
 ``keep_passage`` off), so as not to stop on it.
@@ -45,7 +46,7 @@ from spring_common.world import (
     rasterise,
 )
 
-from social_mpc_nav.config import ApproachParams, ModeParams
+from social_mpc_nav.config import ApproachParams, ModeParams, MpcParams
 
 Pose = tuple[float, float, float]
 ROLES = ("standing", "seated", "walking", "group")
@@ -83,6 +84,10 @@ class ScenarioConfig:
     # (and keep other groups off the goal); False draws exactly what the generator drew before
     # 2026-12-24 (the perception data's scenes were drawn so)
     intimate_radius_m: float = ModeParams.intimate_radius_m  # ... outside their intimate space
+    # ... and this much beyond it (and beyond a group's o-space): the navigator's path keeps the
+    # MPC's obstacle margin from those spaces (planner.keep_out), so a way only as wide as the
+    # robot's centre is closed to it
+    passage_margin_m: float = MpcParams.inflation_m
     max_attempts: int = 100
 
     def __post_init__(self) -> None:
@@ -336,14 +341,15 @@ class _Draw:
         states = {q["id"]: social_state(q) for q in self.people}
         target = {self.target_id} | {m for g in self.groups if g["id"] == self.target_id
                                      for m in g["members"]}
-        reach = self.cfg.intimate_radius_m + self.robot_r
+        margin = self.robot_r + self.cfg.passage_margin_m
+        reach = self.cfg.intimate_radius_m + margin
         disks = [(*at, reach) for q in self.people if (at := stays_at(q)) is not None
                  and not (q["id"] in target and (
                      not final or math.dist(q["pose"][:2], self.goal_xy) < reach))]
         for g in self.groups:
             if g["id"] != self.target_id:
                 o = GroupState.from_members(g["id"], [states[m] for m in g["members"]])
-                disks.append((o.cx, o.cy, o.radius_m + self.robot_r))
+                disks.append((o.cx, o.cy, o.radius_m + margin))
         g, free = self.grid, self.free.copy()
         for cx, cy, reach in disks:  # each disk on its bounding box of cells only
             (r0, c0), (r1, c1) = (g.world_to_cell(cx - reach, cy - reach),

@@ -117,9 +117,10 @@ def walk_end(person):
     return tuple(motion["goal"] if motion["type"] == "social_force" else motion["waypoints"][-1])
 
 
-def blocked(scenario, radius):
-    """Whether the start and the goal lie in different parts of the free space that the MPC's
-    safety check leaves the robot's centre around everyone who stays put (written here from the
+def blocked(scenario, radius, margin_m=0.1):
+    """Whether the start and the goal lie in different parts of the free space that the social
+    navigation leaves the robot's centre around everyone who stays put: their intimate space or
+    o-space, the robot's radius and the MPC's margin ``margin_m`` (written here from the
     definition, apart from the generator's own check)."""
     cfg = ScenarioConfig()
     grid = scenario.world.occupancy()
@@ -130,14 +131,15 @@ def blocked(scenario, radius):
     ys = grid.origin_y + (np.arange(h) + 0.5) * grid.resolution_m
     states = {s.id: s for s in scenario_social_states(scenario.world)}
     gx, gy = scenario.goal[:2]
-    reach = cfg.intimate_radius_m + radius
+    margin = radius + margin_m
+    reach = cfg.intimate_radius_m + margin
     disks = [(p["pose"][0], p["pose"][1], reach) for p in scenario.spec["people"]
              if "motion" not in p and math.hypot(p["pose"][0] - gx, p["pose"][1] - gy) >= reach]
     disks += [(*end, reach) for p in scenario.spec["people"] if (end := walk_end(p)) is not None]
     for g in scenario.world.groups:
         if g.id != scenario.target_id:
             o = GroupState.from_members(g.id, [states[m] for m in g.members])
-            disks.append((o.cx, o.cy, o.radius_m + radius))
+            disks.append((o.cx, o.cy, o.radius_m + margin))
     for cx, cy, r in disks:
         free &= (xs[None, :] - cx) ** 2 + (ys[:, None] - cy) ** 2 >= r * r
     parts, _ = label(free)
@@ -152,6 +154,9 @@ def test_a_passage_stays_open_around_people_who_stay_put(radius):
     seeds = range(20_000, 20_040)
     crowded = ScenarioConfig(n_people=(12, 20))
     assert not [s for s in seeds if blocked(generate_scenario(s, radius, crowded), radius)]
+    # without the margin, a way as wide as the robot's centre counts: closed to the navigation
+    bare = ScenarioConfig(n_people=(12, 20), passage_margin_m=0.0)
+    assert [s for s in seeds if blocked(generate_scenario(s, radius, bare), radius)]
     loose = ScenarioConfig(n_people=(12, 20), keep_passage=False)
     closed = [s for s in seeds if blocked(generate_scenario(s, radius, loose), radius)]
     assert len(closed) >= 5, closed

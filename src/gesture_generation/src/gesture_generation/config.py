@@ -70,16 +70,15 @@ class GestureConfig:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"parameter {name}={value!r}: must be a finite number >= 0")
-        for name in ("pointing",):
-            value = getattr(self, name)
-            if (
-                not isinstance(value, Mapping)
-                or not value
-                or not all(
-                    isinstance(k, str) and isinstance(v, str) and k and v for k, v in value.items()
-                )
-            ):
-                raise ValueError(f"parameter {name}={value!r}: must map names to non-empty strings")
+        pointing = self.pointing
+        if (
+            not isinstance(pointing, Mapping)
+            or not pointing
+            or not all(isinstance(k, str) and isinstance(v, str) and k and v
+                       for k, v in pointing.items())
+        ):
+            raise ValueError(
+                f"parameter pointing={pointing!r}: must map names to non-empty strings")
         for name in ("motions_param", "rest_motion", "idle_motions", "look_at_topic"):
             if not isinstance(getattr(self, name), str) or not getattr(self, name):
                 raise ValueError(

@@ -75,3 +75,5 @@ def test_config_defaults_and_errors() -> None:
         GestureConfig.from_params({"rate": 10})
     with pytest.raises(ValueError, match=r"unknown parameters \['controllers'\]"):
         GestureConfig.from_params({"controllers": {}})  # the robot's: /robot/controllers
+    with pytest.raises(ValueError, match=r"parameter pointing=.*must map names to non-empty"):
+        GestureConfig.from_params({"pointing": {"point_right": ""}})

@@ -755,7 +755,7 @@ class Navigator:
 
     def _turn_to_clear(self, obs: Observation, v: float, w: float) -> float:
         """The turn rate, in place, towards the nearest heading from which a quarter of ``v``
-        straight ahead stops clear (`_stops_clear`); ``w`` if none within a quarter turn."""
+        straight ahead stops clear (`_stops_clear`); ``w`` if none within 0.8 rad."""
         x, y, th = obs.robot
         for turn in TURN_CANDIDATES_RAD:
             for signed in sorted((turn, -turn), key=lambda t: -t * w):  # the MPC's side first

@@ -11,6 +11,9 @@ approach_min_s: 0.5                   # shortest approach (s); default 0.5
 goal_tolerance_rad: 0.05              # every joint within this of the last point = goal reached (rad); default 0.05
 path_tolerance_rad: 0.6               # abort with GOAL_NOT_REACHED if a joint is further off the trajectory (rad); 0 = off; default 0.6
 goal_time_tolerance_s: 1.5            # time after the trajectory's end to reach the goal (s); default 1.5
+takeup_rad: 0.05                      # joints of a controller still within a tenth of this of their start when the plan has moved
+                                      # them this much: the trajectory did not reach it (a topic is fire-and-forget), the motion
+                                      # is sent again from where the joints are, once per goal (rad); 0 = off; default 0.05
 joint_state_timeout_s: 0.5            # a joint not on /joint_states for longer is stale: the goal aborts (s); default 0.5
 controller_wait_s: 5.0                # before a motion's trajectories, wait this long at most for every node subscribed to
                                       # the controllers' command topics to be connected (a trajectory sent before is lost;

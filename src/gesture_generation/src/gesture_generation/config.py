@@ -27,6 +27,7 @@ class GestureConfig:
     goal_tolerance_rad: float = 0.05
     path_tolerance_rad: float = 0.6
     goal_time_tolerance_s: float = 1.5
+    takeup_rad: float = 0.05
     joint_state_timeout_s: float = 0.5
     controller_wait_s: float = 5.0
     rate_hz: float = 20.0
@@ -66,7 +67,7 @@ class GestureConfig:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"parameter {name}={value!r}: must be a finite number > 0")
-        for name in ("approach_min_s", "path_tolerance_rad"):
+        for name in ("approach_min_s", "path_tolerance_rad", "takeup_rad"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"parameter {name}={value!r}: must be a finite number >= 0")
@@ -117,4 +118,5 @@ class GestureConfig:
             goal_rad=self.goal_tolerance_rad,
             path_rad=self.path_tolerance_rad,
             goal_time_s=self.goal_time_tolerance_s,
+            takeup_rad=self.takeup_rad,
         )

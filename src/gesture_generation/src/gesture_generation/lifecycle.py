@@ -22,7 +22,10 @@ Rules:
 - a played goal ends SUCCEEDED when the joints reach the goal; preempted or interrupted
   (cancelled, OTHER_ERROR; the next goal plans from where the joints are); cancelled (the arms
   go to the rest motion); timed out (GOAL_NOT_REACHED, the joints hold); GOAL_NOT_REACHED when
-  the joints do not follow; OTHER_ERROR when ``/joint_states`` is missing or stale.
+  the joints do not follow; OTHER_ERROR when ``/joint_states`` is missing or stale;
+- a controller whose joints have not started to move when the plan has moved them
+  ``takeup_rad`` is sent the motion again (once per goal), from where the joints are: a
+  trajectory on a command topic is fire-and-forget, and one lost on its way looks so.
 
 Example::
 
@@ -46,7 +49,13 @@ from typing import Any
 
 import numpy as np
 
-from gesture_generation.planning import Plan, State, Tracker, TrackingTolerances
+from gesture_generation.planning import (
+    Plan,
+    State,
+    Tracker,
+    TrackingTolerances,
+    not_taken_up,
+)
 
 TARGET_NONE, TARGET_PERSON, TARGET_POINT = 0, 1, 2  # spring_nvb_msgs/GestureGoal TARGET_*
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
@@ -306,17 +315,22 @@ class Scheduler:
 
 @dataclass(frozen=True)
 class Tick:
-    """One control tick: the feedback progress (0..1, None before any) and the outcome if over."""
+    """One control tick: the feedback progress (0..1, None before any), the outcome if over, and
+    the controllers whose trajectory did not take (``resend``: send the plan again, once)."""
 
     progress: float | None = None
     outcome: Outcome | None = None
+    resend: tuple[str, ...] = ()
 
 
 class GestureTask:
     """One goal whose trajectory was sent at ``sent_s``; ticked with the measured joints.
 
     ``actual``: the plan's joints now (rad, in ``plan.joints`` order), or None with ``problem``
-    saying why they are not known (missing or stale ``/joint_states``).
+    saying why they are not known (missing or stale ``/joint_states``). ``columns``: the plan's
+    columns per controller; with them, a controller whose joints have not started to move
+    when the plan has moved them ``tolerances.takeup_rad`` is named once in ``Tick.resend``
+    (the adapter sends the motion again from where the joints are and calls `restart`).
     """
 
     def __init__(
@@ -326,12 +340,20 @@ class GestureTask:
         tolerances: TrackingTolerances,
         started_s: float,
         sent_s: float,
+        columns: Mapping[str, Sequence[int]] | None = None,
     ) -> None:
         self.goal = goal
-        self.plan = plan
         self.started_s = started_s
+        self.tolerances = tolerances
+        self.columns = dict(columns or {})
+        self.resent = False
+        self.restart(plan, sent_s)
+
+    def restart(self, plan: Plan, sent_s: float) -> None:
+        """Track ``plan``, sent at ``sent_s`` (the same joints, sent again)."""
+        self.plan = plan
         self.sent_s = sent_s
-        self.tracker = Tracker(plan, tolerances)
+        self.tracker = Tracker(plan, self.tolerances)
 
     def tick(self, now_s: float, actual: np.ndarray | None, problem: str = "") -> Tick:
         elapsed = now_s - self.sent_s
@@ -352,6 +374,13 @@ class GestureTask:
             )
         if actual is None:
             return Tick(outcome=Outcome(End.ABORTED, Code.OTHER_ERROR, problem, elapsed, Stop.HOLD))
+        if not self.resent:
+            silent = not_taken_up(
+                self.plan, self.columns, elapsed, actual, self.tolerances.takeup_rad
+            )
+            if silent:
+                self.resent = True
+                return Tick(resend=tuple(silent))
         status = self.tracker.update(elapsed, np.asarray(actual, dtype=float))
         if status.state is State.SUCCEEDED:
             return Tick(

@@ -161,13 +161,16 @@ class TrackingTolerances:
     path_rad: float = 0.6
     goal_time_s: float = 1.5
     progress_step_s: float = 0.05
+    takeup_rad: float = 0.05
 
     def __post_init__(self) -> None:
         for name in ("goal_rad", "goal_time_s", "progress_step_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"tolerance {name}={getattr(self, name)} must be > 0")
-        if not self.path_rad >= 0:
-            raise ValueError(f"tolerance path_rad={self.path_rad} must be >= 0 (0 disables)")
+        for name in ("path_rad", "takeup_rad"):
+            if not getattr(self, name) >= 0:
+                value = getattr(self, name)
+                raise ValueError(f"tolerance {name}={value} must be >= 0 (0 disables)")
 
 
 @dataclass(frozen=True)
@@ -175,6 +178,28 @@ class Status:
     state: State
     progress: float
     message: str = ""
+
+
+def not_taken_up(
+    plan: Plan,
+    columns: Mapping[str, Sequence[int]],
+    elapsed_s: float,
+    actual: np.ndarray,
+    takeup_rad: float,
+) -> list[str]:
+    """The controllers (keys of ``columns``, the plan's columns of each) whose joints have not
+    started to move (less than a tenth of ``takeup_rad`` from the plan's start) although by
+    ``elapsed_s`` the plan has moved one of them ``takeup_rad`` or more: a trajectory sent on a
+    topic is fire-and-forget, and one that never reached its controller shows only so."""
+    if takeup_rad <= 0:
+        return []
+    planned = np.abs(plan.sample(elapsed_s) - plan.positions[0])
+    moved = np.abs(np.asarray(actual, dtype=float) - plan.positions[0])
+    return [
+        controller
+        for controller, cols in columns.items()
+        if len(cols) and planned[cols].max() >= takeup_rad and moved[cols].max() < takeup_rad / 10
+    ]
 
 
 class Tracker:

@@ -264,7 +264,9 @@ class GestureServer:
         self._send(plan)
         if look is not None:
             self._look_at.publish(look)
-        task = GestureTask(goal, plan, self.cfg.tolerances, started, rospy.get_time())
+        task = GestureTask(
+            goal, plan, self.cfg.tolerances, started, rospy.get_time(), plan.split(self.groups)
+        )
         while not rospy.is_shutdown():
             actual, problem = None, ""
             try:
@@ -276,6 +278,9 @@ class GestureServer:
                 None if actual is None else np.array([actual[j] for j in plan.joints]),
                 problem,
             )
+            if tick.resend:
+                plan = self._send_again(goal, motion, actual, tick.resend, task)
+                continue
             if tick.progress is not None and goal.kind == "gesture":
                 goal.token.publish_feedback(GestureFeedback(progress=tick.progress))
             if tick.outcome is not None:
@@ -285,6 +290,37 @@ class GestureServer:
                     self._cv.wait(1.0 / self.cfg.rate_hz)
         self._hold(plan.joints)
         return Outcome(End.ABORTED, Code.OTHER_ERROR, "node shutting down")
+
+    def _send_again(
+        self,
+        goal: Goal,
+        motion: Motion,
+        current: Mapping[str, float],
+        silent: Sequence[str],
+        task: GestureTask,
+    ) -> Plan:
+        """The motion planned again from ``current`` and sent, for controllers that did not
+        take their trajectory (``Tick.resend``); ``task`` tracks the new plan."""
+        elapsed = rospy.get_time() - task.sent_s
+        heard = ", ".join(
+            f"{self._commands[c].resolved_name}: {self._commands[c].get_num_connections()}"
+            for c in silent
+        )
+        rospy.logwarn(
+            "gesture: '%s': the joints of %s had not started to move %.2f s after the "
+            "trajectory was sent (subscribers connected: %s); sending the motion again from "
+            "where the joints are",
+            goal.name,
+            ", ".join(silent),
+            elapsed,
+            heard,
+        )
+        plan = plan_motion(
+            motion, current, self.model, self.cfg.approach_speed_radps, self.cfg.approach_min_s
+        )
+        self._send(plan)
+        task.restart(plan, rospy.get_time())
+        return plan
 
     def _unheard_controllers(self, motion: Motion) -> str:
         """Waits until the motion's command topics reach their subscribers; '' when each one

@@ -18,6 +18,7 @@ import rospy
 import yaml
 from actionlib_msgs.msg import GoalStatus
 from gesture_generation.ros_testing import Recorder, rosrun
+from rosgraph_msgs.msg import Log
 from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 
@@ -35,6 +36,8 @@ TRACKING_TOLERANCE_RAD = 0.1
 # (shake_left lists the right arm first), head joints listed tilt first (head_up_down), a single
 # point at time 0 (alive_2), a first point after time 0 (alive_7).
 SAMPLE = ("start_ari", "nod", "head_up_down", "alive_2", "alive_7", "shake_left", "bow")
+# whose /rosout lines a failure quotes: CI has shown only the failures' messages
+WITNESSES = ("/fake_ari", "/gesture_server")
 
 
 def pal_motions_path() -> Path:
@@ -58,11 +61,21 @@ class PalMotionsTest(unittest.TestCase):
         rospy.delete_param("/play_motion/motions")  # the package's library, loaded by the launch
         rospy.set_param("/play_motion/motions", doc["play_motion"]["motions"])
         cls.rec = Recorder()
+        cls.said: list[tuple[float, str]] = []
+        cls.log_sub = rospy.Subscriber("/rosout", Log, cls._on_log, queue_size=100)
         cls.alias = actionlib.SimpleActionClient("/play_motion", PlayMotionAction)
         assert cls.alias.wait_for_server(rospy.Duration(60.0)), "no /play_motion"
         cls.gesture = actionlib.SimpleActionClient("/behaviour/gesture", GestureAction)
         assert cls.gesture.wait_for_server(rospy.Duration(10.0)), "no /behaviour/gesture"
         wait_for(lambda: cls.rec.position("head_1_joint") is not None, 20.0, "joint_states")
+
+    @classmethod
+    def _on_log(cls, msg: Log) -> None:
+        if msg.name in WITNESSES:
+            cls.said.append((rospy.get_time(), f"{msg.name}: {msg.msg}"))
+
+    def said_since(self, since_s: float) -> list[str]:
+        return [text for t, text in list(self.said) if t >= since_s]
 
     def setUp(self) -> None:
         if not PAL_MOTIONS.is_file():
@@ -78,6 +91,7 @@ class PalMotionsTest(unittest.TestCase):
         motions = rospy.get_param("/play_motion/motions")
         failures = []
         for name in SAMPLE:
+            before = len(failures)
             since = self.rec.mark()
             self.alias.send_goal(PlayMotionGoal(motion_name=name, skip_planning=False))
             if not self.alias.wait_for_result(rospy.Duration(40.0)):
@@ -103,7 +117,13 @@ class PalMotionsTest(unittest.TestCase):
                 )
             except AssertionError as err:
                 failures.append(str(err))
-        self.assertEqual(failures, [])
+            if len(failures) > before:  # what was sent, and what the nodes said, meanwhile
+                sent = [f"{c.msg.joint_names[0]}.. at {c.received_s - since:.2f} s"
+                        for c in self.rec.commands_since(since)]
+                failures.append(f"{name}: commands seen: {sent}")
+                failures += [f"{name}: {text}" for text in self.said_since(since)]
+        if failures:  # whole, one a line: CI's summary quotes the first lines of a failure
+            self.fail("\n".join(failures))
 
     def test_second_goal_is_controller_busy(self) -> None:
         self.alias.send_goal(PlayMotionGoal(motion_name="look_around"))

@@ -19,13 +19,14 @@ from gesture_generation.lifecycle import (
     Request,
     Scheduler,
     Stop,
+    Tick,
     activity,
     check_controllers,
     check_request,
     claimed_parts,
 )
 from gesture_generation.motions import load_motions_file
-from gesture_generation.planning import TrackingTolerances, plan_motion
+from gesture_generation.planning import TrackingTolerances, plan_motion, pose_motion
 from gesture_generation.targets import FaceHeights, person_face
 from spring_common.people import Posture, TrackedPerson
 from spring_common.robot_model import DEFAULT_CONTROLLERS
@@ -300,6 +301,32 @@ def test_joints_that_do_not_follow_or_are_not_measured_abort_and_hold(nod_task) 
     outcome = task.tick(11.0, off).outcome
     assert (outcome.code, outcome.stop) == (Code.GOAL_NOT_REACHED, Stop.HOLD)
     assert "rad off the trajectory" in outcome.message
+
+
+def test_a_trajectory_not_taken_up_is_sent_again_once(model) -> None:
+    motion = pose_motion("tilt", {"head_1_joint": 0.0, "head_2_joint": 0.3})
+    plan = plan_motion(motion, {j: 0.0 for j in motion.joints}, model)
+    task = GestureTask(goal("1", "tilt"), plan, TrackingTolerances(), 0.0, 0.0,
+                       columns={"head_controller": [0, 1]})
+    still = plan.positions[0]
+    assert task.tick(0.1, still).resend == ()  # the plan has not moved them yet
+    t = next(t for t in np.arange(0.0, plan.duration_s, 0.02)
+             if np.abs(plan.sample(t) - still).max() >= 0.05)
+    assert task.tick(t, still) == Tick(resend=("head_controller",))
+    task.restart(plan, t)  # sent again at t, and lost again: no third time, the goal ends
+    outcome = None
+    for now in np.arange(t, t + plan.duration_s + 2.0, 0.05):
+        tick = task.tick(now, still)
+        assert tick.resend == ()
+        if tick.outcome is not None:
+            outcome = tick.outcome
+            break
+    assert (outcome.code, outcome.stop) == (Code.GOAL_NOT_REACHED, Stop.HOLD)
+
+
+def test_a_task_without_columns_never_resends(nod_task) -> None:
+    _, plan, task = nod_task
+    assert all(task.tick(10.5 + t, plan.positions[0]).resend == () for t in (0.5, 1.0, 1.5))
 
 
 def test_joint_positions_missing_or_stale() -> None:

@@ -9,6 +9,7 @@ from gesture_generation.planning import (
     State,
     Tracker,
     TrackingTolerances,
+    not_taken_up,
     plan_motion,
     pose_motion,
     waypoint_velocities,
@@ -123,3 +124,16 @@ def test_pose_motion_and_bad_tolerances() -> None:
     assert motion.joints == ("head_1_joint",) and motion.duration_s == 0.0
     with pytest.raises(ValueError, match="goal_rad=0"):
         TrackingTolerances(goal_rad=0)
+
+
+def test_a_controller_whose_joints_do_not_start_is_named(model) -> None:
+    plan = plan_motion(NOD, {"head_1_joint": 0.0, "head_2_joint": 0.0}, model)
+    columns = {"head_controller": [0, 1], "other_controller": []}
+    start = plan.positions[0]
+    half = plan.approach_s + 0.5  # head_2_joint planned 0.15 rad along
+    assert not_taken_up(plan, columns, half, start, 0.05) == ["head_controller"]
+    assert not_taken_up(plan, columns, half, start + [0.0, 0.006], 0.05) == []  # it started
+    assert not_taken_up(plan, columns, plan.approach_s + 0.05, start, 0.05) == []  # too early
+    assert not_taken_up(plan, columns, half, start, 0.0) == []  # off
+    with pytest.raises(ValueError, match="takeup_rad=-0.1 must be >= 0"):
+        TrackingTolerances(takeup_rad=-0.1)

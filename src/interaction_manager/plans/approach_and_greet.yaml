@@ -52,7 +52,7 @@ transitions:
     inputs: [near, approaching]
     outputs: [to_look, to_wave]
     cancel: [track]
-    explain: "near person ${target} (${distance(target)} m): looking and waving"
+    explain: "near person ${target} (${whereabouts(target)}): looking and waving"
   - name: look
     inputs: [to_look]
     action: {kind: look_at, target_type: person, target_id: "${target}", timeout: 5.0}

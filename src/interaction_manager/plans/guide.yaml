@@ -59,7 +59,7 @@ transitions:
     outputs: [lagging]
     action: {kind: say, text: "Please follow me.", to: "${person}"}
     outcomes: {succeeded: [], failed: []}
-    explain: "person ${person} is ${distance(person)} m behind (> ${follow_distance_m} m): asking them to follow"
+    explain: "person ${person} is ${whereabouts(person)}, farther than ${follow_distance_m} m: asking them to follow"
   - name: person_caught_up
     inputs: [lagging]
     guard: "distance(person) <= follow_distance_m"

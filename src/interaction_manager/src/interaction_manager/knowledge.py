@@ -67,11 +67,18 @@ class KnowledgeBase:
         xy = [p.get("x"), p.get("y")]
         return [float(v) for v in xy] if all(isinstance(v, (int, float)) for v in xy) else []
 
+    def _whereabouts(self, pid: Any) -> str:
+        """The person's distance for a sentence: "3.4 m away", or "out of sight" where the
+        distance is unknown (not tracked: `distance` is inf)."""
+        d = float(self.person(pid).get("distance", math.inf))
+        return f"{d:.1f} m away" if math.isfinite(d) else "out of sight"
+
     def functions(self) -> dict[str, Callable[..., Any]]:
         """The guard functions, bound to this knowledge base."""
         return {
             "present": lambda pid: bool(self.person(pid).get("present", False)),
             "distance": lambda pid: float(self.person(pid).get("distance", math.inf)),
+            "whereabouts": self._whereabouts,
             "position": self._position,
             "wants_to_interact": lambda pid: bool(self.person(pid).get("wants_to_interact")),
             "engagement": lambda pid: str(self.person(pid).get("engagement", "unknown")),

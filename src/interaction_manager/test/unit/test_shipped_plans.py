@@ -318,6 +318,8 @@ def test_guide_checks_that_the_person_follows(library):
     w.step()
     assert w.stub.started[-1].params["text"] == "Please follow me."
     assert w.m.view("guide").marking == {"lagging": 1}
+    lagging = "person p7 is 4.0 m away, farther than 3.0 m: asking them to follow"
+    assert w.m.view("guide").explanation == lagging
     w.people(p7=person(2.0))  # catches up
     w.step()
     assert w.m.view("guide").marking == {"guiding": 1}
@@ -332,9 +334,11 @@ def test_guide_gives_up_when_the_person_does_not_follow(library):
     w.people(p7=person(1.0))
     w.m.start("guide", {"person": "p7", "place": "reception_desk", "give_up_s": 5.0}, now=0.0)
     w.step()
-    w.people(p7=person(6.0))
+    w.people()  # out of sight: no distance
     w.step(1.0, n=4)
     assert w.state("guide") == "running"
+    lagging = "person p7 is out of sight, farther than 3.0 m: asking them to follow"
+    assert w.m.view("guide").explanation == lagging
     w.step(1.0, n=2)
     view = w.m.view("guide")
     assert (

@@ -360,6 +360,8 @@ class FakeAri:
                                        camera_pose)
             publisher.publish(stamp, obs, people.groups(), people.pop_speech())
         except Exception as err:  # noqa: BLE001 - a people bug must not stop the robot
+            if rospy.is_shutdown():
+                return  # the node's topics close under a last tick: nothing failed
             rospy.logerr_throttle(5.0, f"fake ARI: people simulation failed: {err!r}")
             return
         with self.lock:

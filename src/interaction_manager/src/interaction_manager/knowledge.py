@@ -67,17 +67,21 @@ class KnowledgeBase:
         xy = [p.get("x"), p.get("y")]
         return [float(v) for v in xy] if all(isinstance(v, (int, float)) for v in xy) else []
 
+    def _distance(self, pid: Any) -> float:
+        """The person's distance from the robot (m); inf when not tracked."""
+        return float(self.person(pid).get("distance", math.inf))
+
     def _whereabouts(self, pid: Any) -> str:
         """The person's distance for a sentence: "3.4 m away", or "out of sight" where the
         distance is unknown (not tracked: `distance` is inf)."""
-        d = float(self.person(pid).get("distance", math.inf))
+        d = self._distance(pid)
         return f"{d:.1f} m away" if math.isfinite(d) else "out of sight"
 
     def functions(self) -> dict[str, Callable[..., Any]]:
         """The guard functions, bound to this knowledge base."""
         return {
             "present": lambda pid: bool(self.person(pid).get("present", False)),
-            "distance": lambda pid: float(self.person(pid).get("distance", math.inf)),
+            "distance": self._distance,
             "whereabouts": self._whereabouts,
             "position": self._position,
             "wants_to_interact": lambda pid: bool(self.person(pid).get("wants_to_interact")),

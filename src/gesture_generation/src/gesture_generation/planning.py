@@ -168,8 +168,8 @@ class TrackingTolerances:
             if not getattr(self, name) > 0:
                 raise ValueError(f"tolerance {name}={getattr(self, name)} must be > 0")
         for name in ("path_rad", "takeup_rad"):
-            if not getattr(self, name) >= 0:
-                value = getattr(self, name)
+            value = getattr(self, name)
+            if not value >= 0:
                 raise ValueError(f"tolerance {name}={value} must be >= 0 (0 disables)")
 
 

@@ -15,6 +15,7 @@ takeup_rad: 0.05                      # joints of a controller still within a te
                                       # them this much: the trajectory did not reach it (a topic is fire-and-forget), the motion
                                       # is sent again from where the joints are, once per goal (rad); 0 = off; default 0.05
 joint_state_timeout_s: 0.5            # a joint not on /joint_states for longer is stale: the goal aborts (s); default 0.5
+joint_state_wait_s: 2.0               # a goal waits this long for a first (or fresh) /joint_states before it aborts (s); default 2.0
 controller_wait_s: 5.0                # before a motion's trajectories, wait this long at most for every node subscribed to
                                       # the controllers' command topics to be connected (a trajectory sent before is lost;
                                       # rospy's missed subscriptions are repaired within 4 s); none subscribed: OTHER_ERROR (s); default 5

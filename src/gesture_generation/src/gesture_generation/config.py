@@ -29,6 +29,7 @@ class GestureConfig:
     goal_time_tolerance_s: float = 1.5
     takeup_rad: float = 0.05
     joint_state_timeout_s: float = 0.5
+    joint_state_wait_s: float = 2.0
     controller_wait_s: float = 5.0
     rate_hz: float = 20.0
     tf_timeout_s: float = 0.5
@@ -56,6 +57,7 @@ class GestureConfig:
             "goal_tolerance_rad",
             "goal_time_tolerance_s",
             "joint_state_timeout_s",
+            "joint_state_wait_s",
             "controller_wait_s",
             "rate_hz",
             "tf_timeout_s",

@@ -5,13 +5,17 @@ Example::
     joints = JointPositions()
     joints.update(["head_1_joint"], [0.1], now_s=12.0)
     joints.get(["head_1_joint"], now_s=12.2, max_age_s=0.5)   # {"head_1_joint": 0.1}
+
+`wait` is `get` that gives the joints up to ``wait_s`` to appear or become fresh: a goal that
+comes before a starting robot's first ``/joint_states`` (seen: the first goal of a rostest,
+sent as the server connected to the fake ARI) is played, not refused.
 """
 
 from __future__ import annotations
 
 import math
 import threading
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from gesture_generation.lifecycle import Code, GoalFailure
 
@@ -20,7 +24,7 @@ class JointPositions:
     """Latest position of every joint seen on ``/joint_states``, with its receive time (s)."""
 
     def __init__(self) -> None:
-        self._lock = threading.Lock()
+        self._lock = threading.Condition(threading.RLock())  # update() wakes a wait()
         self._positions: dict[str, float] = {}
         self._stamps: dict[str, float] = {}
 
@@ -33,6 +37,7 @@ class JointPositions:
                 if math.isfinite(position):
                     self._positions[name] = float(position)
                     self._stamps[name] = now_s
+            self._lock.notify_all()
         return True
 
     def get(self, joints: Sequence[str], now_s: float, max_age_s: float) -> dict[str, float]:
@@ -48,3 +53,18 @@ class JointPositions:
                 )
                 raise GoalFailure(Code.OTHER_ERROR, f"/joint_states: {what}; is the robot running?")
             return {j: self._positions[j] for j in joints}
+
+    def wait(self, joints: Sequence[str], clock: Callable[[], float], max_age_s: float,
+             wait_s: float) -> dict[str, float]:
+        """`get` at ``clock()`` (s), retried as messages come for up to ``wait_s``; then the
+        last GoalFailure."""
+        deadline = clock() + wait_s
+        with self._lock:
+            while True:
+                try:
+                    return self.get(joints, clock(), max_age_s)
+                except GoalFailure:
+                    left = deadline - clock()
+                    if left <= 0:
+                        raise
+                    self._lock.wait(min(left, 0.1))  # 0.1: a clock that is not wall time

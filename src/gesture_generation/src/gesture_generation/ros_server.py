@@ -71,6 +71,7 @@ from spring_nvb_msgs.msg import (
     PlayMotionResult,
 )
 
+ACTIONS = {"gesture": "/behaviour/gesture", "play_motion": "/play_motion"}  # kind: action
 GAZE_PARTS = ("head", "eyes")  # the parts lower roles (look_at, gaze_manager) must hand over
 
 
@@ -101,8 +102,9 @@ class JointStates(JointPositions):
                 len(msg.position),
             )
 
-    def latest(self, joints: Sequence[str], max_age_s: float) -> dict[str, float]:
-        return self.get(joints, rospy.get_time(), max_age_s)
+    def latest(self, joints: Sequence[str], max_age_s: float, wait_s: float = 0.0
+               ) -> dict[str, float]:
+        return self.wait(joints, rospy.get_time, max_age_s, wait_s)
 
 
 class GestureServer:
@@ -145,19 +147,10 @@ class GestureServer:
         self.scheduler = Scheduler(config.busy_policy, config.idle_motions)
         self._servers = [
             actionlib.ActionServer(
-                "/behaviour/gesture",
-                GestureAction,
-                partial(self._on_goal, "gesture"),
-                self._on_cancel,
+                ACTIONS[kind], spec, partial(self._on_goal, kind), self._on_cancel,
                 auto_start=False,
-            ),
-            actionlib.ActionServer(
-                "/play_motion",
-                PlayMotionAction,
-                partial(self._on_goal, "play_motion"),
-                self._on_cancel,
-                auto_start=False,
-            ),
+            )
+            for kind, spec in (("gesture", GestureAction), ("play_motion", PlayMotionAction))
         ]
         self._worker = threading.Thread(target=self._run, name="gesture_worker", daemon=True)
         rospy.on_shutdown(self._wake)
@@ -191,6 +184,7 @@ class GestureServer:
 
     def _on_goal(self, kind: str, handle: actionlib.ServerGoalHandle) -> None:
         goal = Goal(handle.get_goal_id().id, request_of(kind, handle.get_goal()), kind, handle)
+        rospy.loginfo("gesture: goal %s: '%s' on %s", goal.id, goal.name, ACTIONS[kind])
         with self._cv:
             ended = self.scheduler.submit(goal)
             self._cv.notify_all()
@@ -255,7 +249,9 @@ class GestureServer:
         if ended is not None:  # preempted or cancelled during the handover: nothing was sent
             return replace(ended, stop=Stop.NONE)
         try:
-            current = self.joints.latest(motion.joints, self.cfg.joint_state_timeout_s)
+            current = self.joints.latest(
+                motion.joints, self.cfg.joint_state_timeout_s, self.cfg.joint_state_wait_s
+            )
         except GoalFailure as failure:
             return Outcome(End.ABORTED, failure.code, failure.message, rospy.get_time() - started)
         plan = plan_motion(
@@ -490,7 +486,9 @@ class GestureServer:
     def _go_to_rest(self) -> str:
         try:
             rest = self._motion(self.cfg.rest_motion)
-            current = self.joints.latest(rest.joints, self.cfg.joint_state_timeout_s)
+            current = self.joints.latest(
+                rest.joints, self.cfg.joint_state_timeout_s, self.cfg.joint_state_wait_s
+            )
         except GoalFailure as failure:
             self._hold_all()
             return f"no rest pose ({failure.message}); the joints stopped where they were"
@@ -509,6 +507,8 @@ class GestureServer:
         else:  # play_motion has no INVALID_GOAL
             code = Code.OTHER_ERROR if outcome.code is Code.INVALID_GOAL else outcome.code
             result = PlayMotionResult(error_code=int(code), error_string=outcome.message)
+        rospy.loginfo("gesture: goal %s: '%s' %s after %.1f s: %s", goal.id, goal.name,
+                      outcome.end.value, outcome.duration_s, outcome.message)
         handle = goal.token
         if outcome.end is End.SUCCEEDED:
             handle.set_succeeded(result, outcome.message)

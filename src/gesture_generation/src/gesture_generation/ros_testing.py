@@ -3,9 +3,10 @@
 ``Recorder`` keeps every ``/joint_states`` sample and every controller command with its receive
 time, so that a test can check that the joints followed the commanded trajectory (as the
 controller plays it: linear interpolation from the state at the command's start).
-``ClaimsRecorder`` keeps every ``/robot/claims`` message; ``StandIn`` claims parts as another
-role would (the gaze manager, say); ``rosrun`` is ``rostest.rosrun`` with skipped tests written
-as skipped in the XML (rosunit writes them as passed).
+``ClaimsRecorder`` keeps every ``/robot/claims`` message; ``LogRecorder`` what named nodes
+say on ``/rosout``, for a failure to quote (CI shows only the failures' messages); ``StandIn``
+claims parts as another role would (the gaze manager, say); ``rosrun`` is ``rostest.rosrun``
+with skipped tests written as skipped in the XML (rosunit writes them as passed).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import rospy
+from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import JointState
 from spring_common.robot_model import DEFAULT_CONTROLLERS
 from trajectory_msgs.msg import JointTrajectory
@@ -139,6 +141,22 @@ class ClaimsRecorder:
     def latest(self, role: str) -> PartClaim | None:
         claims = self.of(role)
         return claims[-1][1] if claims else None
+
+
+class LogRecorder:
+    """The ``/rosout`` lines of the nodes ``names``, with their receive times."""
+
+    def __init__(self, names: Sequence[str]) -> None:
+        self.names = frozenset(names)
+        self.said: list[tuple[float, str]] = []
+        self._sub = rospy.Subscriber("/rosout", Log, self._on_log, queue_size=100)
+
+    def _on_log(self, msg: Log) -> None:
+        if msg.name in self.names:
+            self.said.append((rospy.get_time(), f"{msg.name}: {msg.msg}"))
+
+    def since(self, t_s: float) -> list[str]:
+        return [text for t, text in list(self.said) if t >= t_s]
 
 
 class StandIn:

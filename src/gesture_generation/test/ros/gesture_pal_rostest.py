@@ -17,8 +17,7 @@ import rospkg
 import rospy
 import yaml
 from actionlib_msgs.msg import GoalStatus
-from gesture_generation.ros_testing import Recorder, rosrun
-from rosgraph_msgs.msg import Log
+from gesture_generation.ros_testing import LogRecorder, Recorder, rosrun
 from spring_common.ros_node import init_node
 from spring_common.testing import wait_for
 
@@ -61,21 +60,12 @@ class PalMotionsTest(unittest.TestCase):
         rospy.delete_param("/play_motion/motions")  # the package's library, loaded by the launch
         rospy.set_param("/play_motion/motions", doc["play_motion"]["motions"])
         cls.rec = Recorder()
-        cls.said: list[tuple[float, str]] = []
-        cls.log_sub = rospy.Subscriber("/rosout", Log, cls._on_log, queue_size=100)
+        cls.log = LogRecorder(WITNESSES)
         cls.alias = actionlib.SimpleActionClient("/play_motion", PlayMotionAction)
         assert cls.alias.wait_for_server(rospy.Duration(60.0)), "no /play_motion"
         cls.gesture = actionlib.SimpleActionClient("/behaviour/gesture", GestureAction)
         assert cls.gesture.wait_for_server(rospy.Duration(10.0)), "no /behaviour/gesture"
         wait_for(lambda: cls.rec.position("head_1_joint") is not None, 20.0, "joint_states")
-
-    @classmethod
-    def _on_log(cls, msg: Log) -> None:
-        if msg.name in WITNESSES:
-            cls.said.append((rospy.get_time(), f"{msg.name}: {msg.msg}"))
-
-    def said_since(self, since_s: float) -> list[str]:
-        return [text for t, text in list(self.said) if t >= since_s]
 
     def setUp(self) -> None:
         if not PAL_MOTIONS.is_file():
@@ -121,7 +111,7 @@ class PalMotionsTest(unittest.TestCase):
                 sent = [f"{c.msg.joint_names[0]}.. at {c.received_s - since:.2f} s"
                         for c in self.rec.commands_since(since)]
                 failures.append(f"{name}: commands seen: {sent}")
-                failures += [f"{name}: {text}" for text in self.said_since(since)]
+                failures += [f"{name}: {text}" for text in self.log.since(since)]
         if failures:  # whole, one a line: CI's summary quotes the first lines of a failure
             self.fail("\n".join(failures))
 

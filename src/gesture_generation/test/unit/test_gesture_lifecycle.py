@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -338,6 +340,26 @@ def test_joint_positions_missing_or_stale() -> None:
         joints.get(["a", "b"], now_s=0.3, max_age_s=0.5)
     with pytest.raises(GoalFailure, match="a not updated for more than 0.5 s"):
         joints.get(["a"], now_s=1.0, max_age_s=0.5)
+
+
+def test_joint_positions_wait_for_a_first_message() -> None:
+    """A goal before the robot's first /joint_states waits for it, not refused at once."""
+    joints = JointPositions()
+    feeder = threading.Timer(0.2, joints.update, (["a"], [0.5]), {"now_s": time.monotonic()})
+    feeder.start()
+    started = time.monotonic()
+    assert joints.wait(["a"], time.monotonic, max_age_s=0.5, wait_s=5.0) == {"a": 0.5}
+    assert 0.15 <= time.monotonic() - started < 2.0  # woken by the message, not the deadline
+    feeder.join()
+
+
+def test_joint_positions_wait_gives_up_with_the_reason() -> None:
+    joints = JointPositions()
+    joints.update(["a"], [0.5], now_s=0.0)
+    clock = iter([10.0, 10.0, 10.3, 10.6, 10.6]).__next__  # deadline 10.5: one wait, then fails
+    with pytest.raises(GoalFailure, match="a not updated for more than 0.5 s"):
+        joints.wait(["a"], clock, max_age_s=0.5, wait_s=0.5)
+    assert joints.wait(["a"], lambda: 0.2, max_age_s=0.5, wait_s=0.0) == {"a": 0.5}
 
 
 # --- person targets ---------------------------------------------------------------------

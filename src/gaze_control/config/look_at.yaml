@@ -24,6 +24,7 @@ settle_ticks: 3               # ticks within tolerance before a goal succeeds, d
 lost_timeout_s: 1.0           # a target unavailable this long ends the goal TARGET_LOST, default 1.0
 frame_wait_s: 0.5             # how long a new goal waits for its TF frame before INVALID_GOAL, default 0.5
 joint_state_timeout_s: 0.5    # /joint_states older than this: the goal FAILS (head held), default 0.5
+joint_state_wait_s: 2.0       # how long a new goal waits for a first (or fresh) /joint_states before it FAILS, default 2.0
 group_policy: center          # group goals look at: center | nearest (member) | speaking (member), default center
 face_height:                  # person goals look at the person_<id> ground position at face height (m)
   standing_m: 1.6             # default 1.6

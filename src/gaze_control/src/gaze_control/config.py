@@ -85,6 +85,7 @@ class LookAtServerConfig:
     group_policy: str = "center"
     frame_wait_s: float = 0.5
     joint_state_timeout_s: float = 0.5
+    joint_state_wait_s: float = 2.0
     drive_eyes: bool = True
     person_memory_s: float = 3.0
     group_memory_s: float = 10.0
@@ -96,7 +97,7 @@ class LookAtServerConfig:
         task_keys = {f.name for f in fields(TaskConfig)}
         _check_keys(p, _CONTROLLER_KEYS | task_keys | {
             "rate_hz", "face_height", "group_policy", "frame_wait_s", "joint_state_timeout_s",
-            "drive_eyes", "person_memory_s", "group_memory_s"}, where)
+            "joint_state_wait_s", "drive_eyes", "person_memory_s", "group_memory_s"}, where)
         policy = str(p.get("group_policy", "center"))
         if policy not in GROUP_POLICIES:
             raise ValueError(f"{where}.group_policy: {policy!r} is not one of "
@@ -120,6 +121,8 @@ class LookAtServerConfig:
             frame_wait_s=_positive(p.get("frame_wait_s", 0.5), f"{where}.frame_wait_s"),
             joint_state_timeout_s=_positive(p.get("joint_state_timeout_s", 0.5),
                                             f"{where}.joint_state_timeout_s"),
+            joint_state_wait_s=_positive(p.get("joint_state_wait_s", 2.0),
+                                         f"{where}.joint_state_wait_s"),
             drive_eyes=drive_eyes,
             person_memory_s=float(memories["person_memory_s"]),
             group_memory_s=float(memories["group_memory_s"]),

@@ -24,7 +24,7 @@ class HeadState:
 
     def __init__(self, kin: HeadKinematics, topic: str = "/joint_states") -> None:
         self.kin = kin
-        self._lock = threading.Lock()
+        self._lock = threading.Condition()  # a message wakes `wait`
         self._angles: HeadAngles | None = None
         self._stamp = -math.inf
         self._sub = rospy.Subscriber(topic, JointState, self._on_joint_states, queue_size=1)
@@ -43,6 +43,7 @@ class HeadState:
         with self._lock:
             self._angles = HeadAngles(pan, tilt)
             self._stamp = rospy.get_time()
+            self._lock.notify_all()
 
     def latest(self, max_age_s: float) -> HeadAngles | None:
         """The head's angles, None if none arrived within ``max_age_s``."""
@@ -50,6 +51,18 @@ class HeadState:
             if self._angles is None or rospy.get_time() - self._stamp > max_age_s:
                 return None
             return self._angles
+
+    def wait(self, max_age_s: float, wait_s: float) -> HeadAngles | None:
+        """`latest`, given up to ``wait_s`` for a fresh message: a goal that comes before a
+        starting robot's first /joint_states is served, not failed at once."""
+        deadline = rospy.get_time() + wait_s
+        with self._lock:
+            while (head := self.latest(max_age_s)) is None and not rospy.is_shutdown():
+                left = deadline - rospy.get_time()
+                if left <= 0:
+                    break
+                self._lock.wait(min(left, 0.1))  # 0.1: rospy's clock may not be wall time
+            return head
 
     def age_s(self) -> float:
         with self._lock:

@@ -231,6 +231,8 @@ class LookAtServer:
         left = self.claim.claims.wait_for_handover(GAZE_PARTS)
         if left:
             rospy.logwarn(f"look_at: {', '.join(left)} did not yield the head/eyes in time")
+        # a goal sent as the robot starts comes before its first /joint_states: wait for one
+        self.head.wait(self.config.joint_state_timeout_s, self.config.joint_state_wait_s)
         rate = rospy.Rate(self.config.rate_hz)
         last = rospy.get_time()
         seen_at = recalled  # (point, frame) where the target was last seen, for when it is not

@@ -89,5 +89,5 @@ node:
   tf_timeout_s: 0.5         # robot pose older than this is stale: stop (s), default 0.5
   local_map_timeout_s: 2.0  # /slam/grid_map older than this is ignored (s), default 2
   person_timeout_s: 1.5     # a person whose TF is older than this is not seen (s), default 1.5
-  stale_abort_s: 3.0        # stale pose or map for this long during a goal: FAILED (s), default 3
+  stale_abort_s: 3.0        # stale pose or map for this long during a goal (or none this long after it came): FAILED (s), default 3
   local_map_size_m: 8.0     # side of the published local maps around the robot (m), default 8

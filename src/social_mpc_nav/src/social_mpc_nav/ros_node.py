@@ -266,6 +266,17 @@ class SocialMpcNode:
         self.cmd_pub.publish(msg)
         return ok
 
+    def _first_observation(self) -> Observation:
+        """A goal's first observation, given up to ``stale_abort_s`` for the map and the robot's
+        pose: a goal sent as the stack starts can come before either (then FAILED, named)."""
+        deadline = rospy.get_time() + self.cfg.node.stale_abort_s
+        obs = self.observe()
+        while ((obs.static_mask is None or obs.robot is None) and rospy.get_time() < deadline
+               and not rospy.is_shutdown() and not self.server.is_preempt_requested()):
+            rospy.sleep(0.05)
+            obs = self.observe()
+        return obs
+
     def _on_idle_timer(self, _event) -> None:
         if not self.active:
             self.publish_cmd(0.0, 0.0)
@@ -344,7 +355,7 @@ class SocialMpcNode:
         self.active = True
         distance = math.nan
         try:
-            obs = self.observe()
+            obs = self._first_observation()
             goal = self.to_goal(msg, obs)
             if isinstance(goal, Outcome):
                 return self._finish(goal, distance, t0)

@@ -55,12 +55,12 @@ RERUN_ONCE = {
     # chosen (beside the pose, or hiding p3 from the camera) moved the pose 0.5-0.6 m off the
     # ring of the three members in 2 of 5 runs on a loaded 2-core machine
     "nav_waiting_room.test",
-    # the first message after start-up lost: PAL's start_ari never reached the fake ARI's right
-    # arm (CI, twice, before the gesture server's resend of a trajectory not taken up), and
-    # gesture_reject's first goal (wave) started nothing within 10 s (a rehearsal, 2026-12-25:
-    # the server logged no goal); with every subscriber connected; the cause is not found
+    # PAL's start_ari, the first motion after start-up, never reached the fake ARI's right arm
+    # (CI, twice, before the gesture server's resend of a trajectory not taken up); not
+    # reproduced in 12 runs on a loaded machine, the cause not found. (gesture_reject's lost
+    # first goal, once listed here, was the server refusing a goal that came before its first
+    # /joint_states: it now waits joint_state_wait_s for them; 25 runs passed since.)
     "gesture_pal_motions.test",
-    "gesture_reject.test",
 }
 
 

@@ -77,6 +77,9 @@ modes:
   patience_s: 5.0           # no progress for this long: everyone's space weakens to join_target_weight,
                             # so the robot passes by (outside intimate space) rather than wait for the
                             # watchdog; shorter than stuck_timeout_s (s), default 5
+  patience_progress_m: 0.5  # progress for patience: this much closer to the goal; a robot creeping
+                            # back and forth in front of someone (0.1 m gains, enough for the
+                            # watchdog) is not patient for ever (m), default 0.5
   memory_s: 5.0             # people out of view stay at their last pose this long; a target
                             # unseen this long is TARGET_LOST in FOLLOW; JOIN and GUIDE turn to
                             # look for it and lose it after 3x this (s), default 5

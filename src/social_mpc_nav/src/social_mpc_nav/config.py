@@ -147,6 +147,7 @@ class ModeParams:
     release_level: float = 0.05
     stuck_timeout_s: float = 30.0
     patience_s: float = 5.0  # no progress this long: everyone's space weakens (join_target_weight)
+    patience_progress_m: float = 0.5  # ... progress for patience: this much closer to the goal
     memory_s: float = 5.0
     still_memory_s: float = 30.0  # people standing still when last seen: kept this long
     still_speed_mps: float = 0.15  # ... below this speed

@@ -25,10 +25,11 @@ leave is still there); a target unseen for ``memory_s`` ends the goal with TARGE
 is published with the members in view only: it keeps every member seen in it within
 ``memory_s`` (a group of three seen two at a time is still joined as a group of three).
 
-Patience: after ``modes.patience_s`` without progress, everyone's space weakens for the MPC (as a
-JOIN target's does near the end), so that the robot passes someone standing past a doorway or in
-a narrow gap, outside their intimate space (the safety check), rather than wait in front of them
-until the progress watchdog gives up (``stuck_timeout_s``); progress restores the spaces.
+Patience: after ``modes.patience_s`` without getting ``modes.patience_progress_m`` closer to the
+goal, everyone's space weakens for the MPC (as a JOIN target's does near the end), so that the
+robot passes someone standing past a doorway or in a narrow gap, outside their intimate space
+(the safety check), rather than wait (or creep back and forth) in front of them until the
+progress watchdog gives up (``stuck_timeout_s``); progress restores the spaces.
 
 Safety: a step whose first predicted move would enter an obstacle margin deeper, or someone's
 intimate space, stops the forward motion; a speed from which the base could not stop short of an
@@ -202,6 +203,7 @@ class Navigator:
         self.target_last_seen = 0.0
         self.target_state: PersonState | None = None
         self.progress = Progress()
+        self.headway = Progress(gain_m=self.cfg.modes.patience_progress_m)  # for patience_s
         self.t_stale = None
 
     def start(self, goal: Goal, obs: Observation) -> Outcome | None:
@@ -216,7 +218,7 @@ class Navigator:
         if bad is not None:
             return bad
         self.goal = goal
-        self.t_start = self.progress.t_s = obs.t_s
+        self.t_start = self.progress.t_s = self.headway.t_s = obs.t_s
         # a target known from memory only was last seen before the goal: count from then
         self.target_last_seen, self.target_state = self._last_sighting(goal, obs.t_s)
         if goal.target == Target.POSE or goal.mode == Mode.GUIDE:
@@ -351,6 +353,7 @@ class Navigator:
         dist = self._distance(obs)
         # progress watchdog (not in FOLLOW, where the target may stand still next to us)
         stuck_s = self.progress.update(final[:2], dist, obs.t_s)
+        self.headway.update(final[:2], dist, obs.t_s)
         if goal.mode != Mode.FOLLOW and stuck_s > cfg.modes.stuck_timeout_s:
             return self._end(Status.UNREACHABLE, f"no progress towards {self._target_name()} for "
                              f"{cfg.modes.stuck_timeout_s:.0f} s ({dist:.2f} m left)"
@@ -550,16 +553,27 @@ class Navigator:
     def _plan(self, obs: Observation, goal_xy: tuple[float, float]) -> None:
         """The global path; around the safety check's disks of the people who stand still
         (`_keep_out`) where a way around exists, else through them (the robot then waits there,
-        or passes once they move or make room)."""
+        or passes once they move or make room).
+
+        The disks are tried grown by the MPC's margin, then not grown: the planner keeps the
+        margin from kept-out cells itself, so the grown disks keep it twice, and close ways
+        the safety check leaves open (campaign episode 20299: someone 0.7 m from a door jamb,
+        the way round their other side 0.1 m wide for the robot's centre)."""
         social_layer = self._social_layer(obs)
-        keep_out = self._keep_out(obs, goal_xy)
-        try:
-            self.path = self.planner.plan(obs.static_mask, obs.robot[:2], goal_xy,
-                                          social_layer, keep_out)
-        except PlanningError as err:
-            if keep_out is None or err.kind != "unreachable":
-                raise
-            self.path = self.planner.plan(obs.static_mask, obs.robot[:2], goal_xy, social_layer)
+        start, self.path = obs.robot[:2], None
+        for margin_m in (self.cfg.mpc.inflation_m, 0.0):
+            keep_out = self._keep_out(obs, goal_xy, margin_m)
+            if keep_out is None:
+                continue
+            try:
+                self.path = self.planner.plan(obs.static_mask, start, goal_xy, social_layer,
+                                              keep_out)
+                break
+            except PlanningError as err:
+                if err.kind != "unreachable":
+                    raise
+        if self.path is None:
+            self.path = self.planner.plan(obs.static_mask, start, goal_xy, social_layer)
         self.wp_index = 0
         self.t_plan = obs.t_s
         self.plan_goal = tuple(goal_xy)
@@ -582,7 +596,7 @@ class Navigator:
                        final: tuple[float, float, float], use_heading: bool) -> ControlInput:
         """The local controller's question; released: see `_release_targets`."""
         released = self._release_targets(obs)
-        if obs.t_s - self.progress.t_s > self.cfg.modes.patience_s:
+        if obs.t_s - self.headway.t_s > self.cfg.modes.patience_s:
             released |= set(obs.people)  # waited long enough: pass by, outside intimate space
         groups = frozenset({self.goal.target_id} if self.goal.target == Target.GROUP and released
                            else ())
@@ -673,18 +687,21 @@ class Navigator:
         layer[inside] = np.maximum(layer[inside], 1.0)
         return layer
 
-    def _keep_out(self, obs: Observation, goal_xy: tuple[float, float]) -> np.ndarray | None:
+    def _keep_out(self, obs: Observation, goal_xy: tuple[float, float],
+                  margin_m: float | None = None) -> np.ndarray | None:
         """The cells of the planning grid that the path treats as obstacles: the intimate
-        space of the people standing still and the o-space of the groups, grown by the MPC's
-        obstacle margin ``inflation_m`` (the robot's centre, a radius away, then stays where the
-        safety check lets it, with the margin the MPC keeps from walls), but not the JOIN target's
-        and none whose safety disk holds the robot or the goal already (someone walked up);
-        None: nothing to keep out of (``planner.keep_out`` off, FOLLOW, nobody)."""
+        space of the people standing still and the o-space of the groups, grown by
+        ``margin_m`` (default the MPC's obstacle margin ``inflation_m``; the planner keeps the
+        robot's centre a radius and that margin from them, where the safety check lets it),
+        but not the JOIN target's and none whose grown disk holds the robot or the goal already
+        (someone walked up); None: nothing to keep out of (``planner.keep_out`` off, FOLLOW,
+        nobody)."""
         cfg = self.cfg
         if not cfg.planner.keep_out or self.goal.mode == Mode.FOLLOW:
             return None
         still, groups = self._standing(obs, self._join_target(obs))
-        points, r, margin = (obs.robot[:2], goal_xy), self.bounds.radius_m, cfg.mpc.inflation_m
+        points, r = (obs.robot[:2], goal_xy), self.bounds.radius_m
+        margin = cfg.mpc.inflation_m if margin_m is None else margin_m
         disks = [(cx, cy, space + margin)
                  for cx, cy, space in self._safety_disks(still, groups, 0.0)
                  if all(math.hypot(x - cx, y - cy) >= space + margin + r for x, y in points)]
@@ -723,7 +740,7 @@ class Navigator:
             return v  # the person is ahead: nothing to wait for
         d = math.hypot(p.x - rx, p.y - ry)
         if d > self.cfg.modes.guide_wait_distance_m:
-            self.progress.t_s = obs.t_s  # waiting for the person is not being stuck
+            self.progress.t_s = self.headway.t_s = obs.t_s  # waiting for them is not being stuck
             return 0.0
         if d > self.cfg.modes.guide_slow_distance_m:
             return min(v, self.cfg.modes.guide_slow_factor * self.bounds.v_max)

@@ -7,7 +7,8 @@ import dataclasses
 import math
 
 import pytest
-from social_mpc_nav.grid import Grid, obstacle_cost
+from social_mpc_nav.global_path import PlanningError
+from social_mpc_nav.grid import Grid, obstacle_cost, occupied_mask
 from social_mpc_nav.navigator import (
     Goal,
     Mode,
@@ -19,6 +20,7 @@ from social_mpc_nav.navigator import (
 )
 from social_mpc_nav.sim_direct import run_navigator
 from social_mpc_nav.social import PersonState
+from spring_common.world import World
 
 from social_mpc_nav.config import ModeParams, NavConfig, PlannerParams
 
@@ -344,7 +346,9 @@ def test_after_patience_s_the_robot_passes_someone_standing_past_a_doorway(confi
     """Campaign episodes 20094 and 20117: someone stands a metre past the doorway, facing it. The
     MPC's social cost holds the robot in front of the door until the watchdog gives up; after
     ``patience_s`` without progress the spaces weaken and the robot passes, outside their
-    intimate space (the safety check)."""
+    intimate space (the safety check). Patience counts from the last 0.5 m of headway: with
+    the path around their intimate space, the MPC's personal-space cost had it creep back and
+    forth in front of the door (0.1 m gains, enough for the watchdog) for 60 s."""
     mask = box_world(10.0, 8.0, blocks=((-0.05, -4.0, 0.05, -0.7), (-0.05, 0.7, 0.05, 4.0)))
     cost = Grid(obstacle_cost(mask.data, mask.resolution_m,
                               bounds.radius_m + config.mpc.inflation_m),
@@ -362,10 +366,9 @@ def test_after_patience_s_the_robot_passes_someone_standing_past_a_doorway(confi
     assert closest(trace, person) - bounds.radius_m >= config.modes.intimate_radius_m
     patient = dataclasses.replace(config, modes=dataclasses.replace(
         config.modes, patience_s=config.modes.stuck_timeout_s - 0.1))
-    out, _ = run(patient)
-    assert out is not None and out.status == Status.UNREACHABLE, out
-    # the path (through the doorway) crosses their space: the message says whose
-    assert out.message.endswith("; held back by the space it keeps from 'p'"), out.message
+    out, trace = run(patient)  # without patience, held in front of the door for 50 s
+    assert out is None or out.status != Status.SUCCEEDED, out
+    assert max(x for _, x, _, _, _ in trace) < 0.3
 
 
 def test_a_pose_goal_in_someones_intimate_space_gives_up_naming_them(config, bounds, box_world):
@@ -414,6 +417,37 @@ def test_the_path_goes_around_someone_standing_past_a_doorway_where_a_way_around
                                                                           keep_out=False))
     out, _ = run(static_only, 600)
     assert out is not None and out.status == Status.UNREACHABLE, out
+
+
+def test_a_way_only_the_single_margin_leaves_open_is_taken(config, bounds):
+    """Campaign episode 20299 (its room, rounded): someone stands 0.7 m from a door jamb, the
+    way round their other side into the doorway a few centimetres wide for the robot's centre.
+    Their disk grown by the MPC's margin, then kept that margin from again, closed it: the robot
+    waited at them until the watchdog gave up. The planner now tries the disks not grown before
+    giving up on keeping out, and the robot goes round, outside their intimate space."""
+    room = {"name": "20299", "bounds": [-3.82, -5.09, 3.82, 5.09],
+            "robot": {"pose": [-0.92, 2.93, -1.79]},
+            "walls": [{"points": [[-3.62, -4.89], [3.62, -4.89], [3.62, 4.89], [-3.62, 4.89],
+                                  [-3.62, -4.89]], "thickness": 0.1},
+                      {"points": [[1.517, -4.89], [1.517, -2.213]], "thickness": 0.1},
+                      {"points": [[1.517, -1.077], [1.517, 4.89]], "thickness": 0.1}]}
+    occ = World.from_dict(room).occupancy()
+    mask = Grid(occupied_mask(occ.data), occ.origin_x, occ.origin_y, occ.resolution_m)
+    cost = Grid(obstacle_cost(mask.data, mask.resolution_m,
+                              bounds.radius_m + config.mpc.inflation_m),
+                mask.origin_x, mask.origin_y, mask.resolution_m)
+    person = PersonState(0.812, -1.003, -1.18, id="p7")
+    goal = Goal(Target.POSE, Mode.GO_TO, pose=(3.007, -3.859, -2.62))
+    observe = lambda t, pose: Observation(t, pose, {"p7": person}, {}, mask, cost)  # noqa: E731
+    nav = Navigator(config, bounds)
+    start = (-0.92, 2.93, -1.79)
+    assert nav.start(goal, observe(0.0, start)) is None
+    grown = nav._keep_out(observe(0.0, start), goal.pose[:2])
+    with pytest.raises(PlanningError, match="no free path"):
+        nav.planner.plan(mask, start[:2], goal.pose[:2], keep_out=grown)
+    out, trace = run_navigator(Navigator(config, bounds), start, goal, observe, 600, DT)
+    assert out is not None and out.status == Status.SUCCEEDED, out
+    assert closest(trace, person) - bounds.radius_m >= config.modes.intimate_radius_m - 1e-6
 
 
 def test_a_path_through_someone_when_their_space_closes_every_way(config, bounds, box_world):

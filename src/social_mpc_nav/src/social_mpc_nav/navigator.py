@@ -560,20 +560,20 @@ class Navigator:
         the safety check leaves open (campaign episode 20299: someone 0.7 m from a door jamb,
         the way round their other side 0.1 m wide for the robot's centre)."""
         social_layer = self._social_layer(obs)
-        start, self.path = obs.robot[:2], None
+        start, path = obs.robot[:2], None
         for margin_m in (self.cfg.mpc.inflation_m, 0.0):
             keep_out = self._keep_out(obs, goal_xy, margin_m)
             if keep_out is None:
                 continue
             try:
-                self.path = self.planner.plan(obs.static_mask, start, goal_xy, social_layer,
-                                              keep_out)
+                path = self.planner.plan(obs.static_mask, start, goal_xy, social_layer, keep_out)
                 break
             except PlanningError as err:
                 if err.kind != "unreachable":
                     raise
-        if self.path is None:
-            self.path = self.planner.plan(obs.static_mask, start, goal_xy, social_layer)
+        if path is None:
+            path = self.planner.plan(obs.static_mask, start, goal_xy, social_layer)
+        self.path = path
         self.wp_index = 0
         self.t_plan = obs.t_s
         self.plan_goal = tuple(goal_xy)

@@ -111,7 +111,8 @@ class PalMotionsTest(unittest.TestCase):
                 sent = [f"{c.msg.joint_names[0]}.. at {c.received_s - since:.2f} s"
                         for c in self.rec.commands_since(since)]
                 failures.append(f"{name}: commands seen: {sent}")
-                failures += [f"{name}: {text}" for text in self.log.since(since)]
+                said = self.log.since(0.0 if name == SAMPLE[0] else since)  # start-up too
+                failures += [f"{name}: {text}" for text in said]
         if failures:  # whole, one a line: CI's summary quotes the first lines of a failure
             self.fail("\n".join(failures))
 

@@ -75,9 +75,9 @@ class SubscriptionRepair:
     @staticmethod
     def _connect(topic: str, uri: str) -> bool:
         """What rospy's ``_connect_topic`` does: ask the publisher for a TCPROS channel, then
-        hand rospy the transport. False when the publisher does not answer (gone, refusing) or
-        this node's subscriber went away meanwhile (unregistered: rospy's ``create_transport``
-        would fail on it with an AttributeError)."""
+        hand rospy the transport. False when the publisher does not answer (gone, refusing),
+        rospy connected it meanwhile, or this node's subscriber went away meanwhile
+        (unregistered: rospy's ``create_transport`` would fail on it with an AttributeError)."""
         tcpros = get_tcpros_handler()
         try:
             code, _, params = xmlrpc.client.ServerProxy(uri).requestTopic(
@@ -85,6 +85,11 @@ class SubscriptionRepair:
         except (OSError, xmlrpc.client.Error):
             return False
         if code != 1:
+            return False
+        # rospy's own thread may have connected meanwhile (requestTopic is slow at start-up): a
+        # second connection to the publisher would make rospy drop the first, and what was on it
+        sub = get_topic_manager().get_subscriber_impl(topic)
+        if sub is not None and sub.has_connection(uri):
             return False
         try:
             code, _, _ = tcpros.create_transport(topic, uri, params)

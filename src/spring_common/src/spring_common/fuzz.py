@@ -27,6 +27,7 @@ from importlib import import_module
 from typing import Any
 
 import genpy
+import hypothesis
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
@@ -142,9 +143,10 @@ def message_strategy(cls: type, values: FuzzValues | None = None) -> st.SearchSt
     return st.fixed_dictionaries(fields).map(lambda kw: cls(**kw))
 
 
-def draw(strategy: st.SearchStrategy, n: int) -> list:
+def draw(strategy: st.SearchStrategy, n: int, seed: int | None = None) -> list:
     """Up to ``n`` examples of ``strategy`` (fewer when it has fewer distinct ones), drawn by
-    hypothesis's own engine (``strategy.example()`` is for interactive use only)."""
+    hypothesis's own engine (``strategy.example()`` is for interactive use only); ``seed``:
+    the same examples at every call (default: new ones each time, as a fuzz pass wants)."""
     drawn: list = []
 
     @settings(max_examples=n, deadline=None, database=None, phases=[Phase.generate],
@@ -153,5 +155,5 @@ def draw(strategy: st.SearchStrategy, n: int) -> list:
     def collect(x: Any) -> None:
         drawn.append(x)
 
-    collect()
+    (collect if seed is None else hypothesis.seed(seed)(collect))()
     return drawn

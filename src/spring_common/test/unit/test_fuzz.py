@@ -37,7 +37,9 @@ def test_every_drawn_message_serialises(cls):
 
 
 def _drawn(strategy, n=150):
-    return draw(strategy, n)
+    # seeded: 150 unseeded draws missed "map" or "odomx" in 2 of 6 runs (the checks below are
+    # about what the strategy can draw, not about luck)
+    return draw(strategy, n, seed=0)
 
 
 def test_the_bad_values_are_drawn():
@@ -55,6 +57,14 @@ def test_the_bad_values_are_drawn():
     texts = {s.data for s in _drawn(message_strategy(String, VALUES))}
     assert "p1" in texts and any("<script>" in t for t in texts)
     assert any(any(ord(c) < 32 for c in t) for t in texts), "no control characters drawn"
+
+
+def test_a_seed_draws_the_same_examples():
+    def texts(seed):
+        return [m.data for m in draw(message_strategy(String, VALUES), 30, seed=seed)]
+
+    assert texts(3) == texts(3)
+    assert texts(3) != texts(4)
 
 
 def test_nested_types_resolve():

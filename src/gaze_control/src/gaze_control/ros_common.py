@@ -13,6 +13,7 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from gaze_control.control import HeadCommand
 from gaze_control.geometry import HeadAngles, HeadKinematics
+from gaze_control.head_state import LatestHead
 
 HEAD_COMMAND_TOPIC = "/head_controller/command"
 EYES_TOPIC = "/robot_face/look_at"
@@ -20,13 +21,11 @@ GAZE_PARTS = ("head", "eyes")  # the parts of /robot/ownership the gaze nodes co
 
 
 class HeadState:
-    """The latest pan and tilt of /joint_states, with its age (callbacks store, loops read)."""
+    """The latest pan and tilt of /joint_states (`head_state.LatestHead`, on rospy's clock)."""
 
     def __init__(self, kin: HeadKinematics, topic: str = "/joint_states") -> None:
         self.kin = kin
-        self._lock = threading.Condition()  # a message wakes `wait`
-        self._angles: HeadAngles | None = None
-        self._stamp = -math.inf
+        self._head = LatestHead()
         self._sub = rospy.Subscriber(topic, JointState, self._on_joint_states, queue_size=1)
 
     def _on_joint_states(self, msg: JointState) -> None:
@@ -40,33 +39,18 @@ class HeadState:
             rospy.logwarn_throttle(5.0, "gaze: /joint_states has a non-finite head position; "
                                         "ignored")
             return
-        with self._lock:
-            self._angles = HeadAngles(pan, tilt)
-            self._stamp = rospy.get_time()
-            self._lock.notify_all()
+        self._head.update(HeadAngles(pan, tilt), rospy.get_time())
 
     def latest(self, max_age_s: float) -> HeadAngles | None:
         """The head's angles, None if none arrived within ``max_age_s``."""
-        with self._lock:
-            if self._angles is None or rospy.get_time() - self._stamp > max_age_s:
-                return None
-            return self._angles
+        return self._head.latest(rospy.get_time(), max_age_s)
 
     def wait(self, max_age_s: float, wait_s: float) -> HeadAngles | None:
-        """`latest`, given up to ``wait_s`` for a fresh message: a goal that comes before a
-        starting robot's first /joint_states is served, not failed at once."""
-        deadline = rospy.get_time() + wait_s
-        with self._lock:
-            while (head := self.latest(max_age_s)) is None and not rospy.is_shutdown():
-                left = deadline - rospy.get_time()
-                if left <= 0:
-                    break
-                self._lock.wait(min(left, 0.1))  # 0.1: rospy's clock may not be wall time
-            return head
+        """`latest`, given up to ``wait_s`` for a fresh message (a goal as the robot starts)."""
+        return self._head.wait(rospy.get_time, max_age_s, wait_s)
 
     def age_s(self) -> float:
-        with self._lock:
-            return rospy.get_time() - self._stamp
+        return self._head.age_s(rospy.get_time())
 
 
 class HeadCommander:

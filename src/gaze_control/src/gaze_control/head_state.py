@@ -16,6 +16,8 @@ import math
 import threading
 from collections.abc import Callable
 
+from spring_common.waiting import wait_on
+
 from gaze_control.geometry import HeadAngles
 
 
@@ -46,11 +48,4 @@ class LatestHead:
     def wait(self, clock: Callable[[], float], max_age_s: float, wait_s: float
              ) -> HeadAngles | None:
         """`latest` at ``clock()`` (s), retried as states come for up to ``wait_s``."""
-        deadline = clock() + wait_s
-        with self._cond:
-            while (head := self.latest(clock(), max_age_s)) is None:
-                left = deadline - clock()
-                if left <= 0:
-                    break
-                self._cond.wait(min(left, 0.1))  # 0.1: a clock that is not wall time
-            return head
+        return wait_on(self._cond, lambda: self.latest(clock(), max_age_s), clock, wait_s)

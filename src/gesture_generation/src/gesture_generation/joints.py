@@ -17,6 +17,8 @@ import math
 import threading
 from collections.abc import Callable, Sequence
 
+from spring_common.waiting import wait_on
+
 from gesture_generation.lifecycle import Code, GoalFailure
 
 
@@ -58,13 +60,5 @@ class JointPositions:
              wait_s: float) -> dict[str, float]:
         """`get` at ``clock()`` (s), retried as messages come for up to ``wait_s``; then the
         last GoalFailure."""
-        deadline = clock() + wait_s
-        with self._lock:
-            while True:
-                try:
-                    return self.get(joints, clock(), max_age_s)
-                except GoalFailure:
-                    left = deadline - clock()
-                    if left <= 0:
-                        raise
-                    self._lock.wait(min(left, 0.1))  # 0.1: a clock that is not wall time
+        return wait_on(self._lock, lambda: self.get(joints, clock(), max_age_s), clock, wait_s,
+                       retry_on=(GoalFailure,))

@@ -8,13 +8,15 @@ sim:                              # social force model (Helbing & Molnar 1995) a
   max_speed_factor: 1.3           # speed cap, times the desired speed (>= 1)
   slowdown_radius_m: 0.5          # desired speed falls linearly to 0 inside this radius of the goal (m)
   goal_tolerance_m: 0.15          # a waypoint or group slot closer than this is reached (m)
+  walkway_margin_m: 0.2           # that way keeps this much more than person_radius_m from obstacles where it can (m)
   person_repulsion_mps2: 4.0      # A: person-person repulsion strength (m/s^2)
   person_repulsion_range_m: 0.4   # B: range of that repulsion (m)
   pass_right_bias: 0.5            # sideways share of a head-on repulsion, to pass on the right (0 = none)
   anisotropy: 0.35                # lambda in [0, 1]: weight of people behind (1 = isotropic)
   group_repulsion_scale: 0.1      # repulsion between members of one group, times A, in [0, 1]
   obstacle_repulsion_mps2: 10.0   # walls and furniture: strength (m/s^2)
-  obstacle_repulsion_range_m: 0.2 # ... and range (m)
+  obstacle_repulsion_range_m: 0.1 # ... and range (m); at 0.2 the middle of a 0.9 m doorway pushed a walker back
+                                  # (3.7 m/s^2) harder than their drive from standstill (2 m/s^2): no one passed it
   robot_repulsion_mps2: 6.0       # the robot: strength (m/s^2)
   robot_repulsion_range_m: 0.4    # ... and range (m)
   interaction_range_m: 3.0        # forces from farther than this are ignored (m)

@@ -51,13 +51,14 @@ class PeopleSimParams:
     max_speed_factor: float = 1.3          # speed cap as a multiple of the desired speed
     slowdown_radius_m: float = 0.5         # desired speed falls linearly to 0 inside this radius
     goal_tolerance_m: float = 0.15         # a waypoint / slot closer than this is reached
+    walkway_margin_m: float = 0.2          # detours keep this much more than the radius from walls
     person_repulsion_mps2: float = 4.0     # A: person-person repulsion strength
     person_repulsion_range_m: float = 0.4  # B: its range
     pass_right_bias: float = 0.5           # sideways share of a head-on repulsion (pass right)
     anisotropy: float = 0.35               # lambda in [0, 1]: weight of what is behind
     group_repulsion_scale: float = 0.1     # repulsion between members of one group, times A
     obstacle_repulsion_mps2: float = 10.0  # walls and furniture
-    obstacle_repulsion_range_m: float = 0.2
+    obstacle_repulsion_range_m: float = 0.1  # 0.2 held walkers out of 0.9 m doorways
     robot_repulsion_mps2: float = 6.0      # the robot
     robot_repulsion_range_m: float = 0.4
     interaction_range_m: float = 3.0       # forces from farther than this are ignored
@@ -74,7 +75,8 @@ class PeopleSimParams:
     def __post_init__(self) -> None:
         o = "people.sim"
         positive = ("person_radius_m", "relaxation_time_s", "slowdown_radius_m",
-                    "goal_tolerance_m", "person_repulsion_range_m", "obstacle_repulsion_range_m",
+                    "goal_tolerance_m", "walkway_margin_m",
+                    "person_repulsion_range_m", "obstacle_repulsion_range_m",
                     "robot_repulsion_range_m", "interaction_range_m", "default_speed_mps",
                     "group_speed_mps", "group_spacing_m", "group_min_radius_m",
                     "turn_rate_rad_s", "grid_resolution_m")

@@ -8,7 +8,9 @@ numpy arrays and advances them with `step(t_s, dt_s, robot_xy, robot_radius_m)`:
   goal of a `walk_to` event, by the social force model (Helbing & Molnar 1995):
       dv/dt = (v0 e - v) / tau + sum_j f_ij + f_obstacle + f_robot,
       f_ij = A exp((r_i + r_j - d_ij) / B) w(phi) n_ij,  w = lambda + (1 - lambda)(1 + cos phi)/2,
-  with the obstacle term from the distance field of the world's walls and furniture;
+  with the obstacle term from the distance field of the world's walls and furniture; a walker
+  whose straight way is blocked by them (at the start of a leg, or after being pushed off it)
+  heads for the corners of a detour round them (`walkways`);
 - group members walk to their slot on a circle around the group centre (an F-formation: one
   o-space, everyone facing the centre) and turn to face it;
 - timeline events (arrive, leave, say, walk_to, join_group, look_at_robot, wave, point) apply at
@@ -39,8 +41,10 @@ from scipy.ndimage import distance_transform_edt
 from spring_common.people import Posture, wrap_angle
 
 from ari_fake_robot.people_params import PeopleSimParams
+from ari_fake_robot.walkways import Walkways
 
 STATIC, WALK, GATHER = 0, 1, 2
+STALLED_MPS = 0.05  # a walker slower than this may have been pushed off their way (m/s)
 EVENT_TYPES = ("arrive", "leave", "say", "walk_to", "join_group", "look_at_robot", "wave", "point")
 GESTURES = ("none", "wave", "point")  # PersonState.gesture; index = the gesture array's value
 _POSTURES = {int(p): p for p in Posture}  # Posture(code), without the enum call's cost
@@ -137,6 +141,8 @@ class PeopleSimulation:
             for m in g.members:
                 self._person_index(m, f"groups[{g.id}]")
         self.field = ObstacleField.from_world(world, self.params.grid_resolution_m)
+        self.walkways = Walkways(self.field, self.params.person_radius_m,
+                                 self.params.walkway_margin_m)
         self.reset()
 
     def reset(self) -> None:
@@ -161,6 +167,9 @@ class PeopleSimulation:
         self.gesture_target = np.zeros((n, 2))
         self._routes: list[list[np.ndarray]] = [[] for _ in range(n)]
         self._route_idx = np.zeros(n, dtype=int)
+        self._detours: list[list[np.ndarray]] = [[] for _ in range(n)]  # corners to the point
+        self._on_corner = np.zeros(n, dtype=bool)  # heading for a corner of a detour
+        self._checked_s = np.full(n, -math.inf)  # when a stalled walker's way was last checked
         self._route_loop = np.zeros(n, dtype=bool)
         self.t_s = 0.0
         self._speech: list[Utterance] = []
@@ -217,7 +226,7 @@ class PeopleSimulation:
         self._routes[i] = pts
         self._route_idx[i] = 0
         self._route_loop[i] = loop
-        self.goal[i] = pts[0]
+        self._steer(i)
         self.speed[i] = speed
         self.avoid[i] = avoid
         self.mode[i] = WALK
@@ -273,6 +282,7 @@ class PeopleSimulation:
             if self.posture[i] == Posture.STANDING:
                 self.mode[i] = GATHER
                 self.goal[i] = self._slot[i]
+                self._detours[i], self._on_corner[i] = [], False
                 self.speed[i] = self.params.group_speed_mps
                 self.avoid[i] = True
 
@@ -421,26 +431,58 @@ class PeopleSimulation:
         self._advance_routes(idx[moving])
 
     def _is_last_leg(self, i: int) -> bool:
-        return not self._route_loop[i] and self._route_idx[i] >= len(self._routes[i]) - 1
+        return (not self._route_loop[i] and self._route_idx[i] >= len(self._routes[i]) - 1
+                and not self._on_corner[i])
 
     def _advance_routes(self, idx: np.ndarray) -> None:
+        """The next route point for who reached theirs (within ``goal_tolerance_m``); the next
+        corner of a detour once the point after it is in straight sight (from near the corner,
+        not yet: the way there could still cut through the jamb); a detour for who stands still
+        with the way ahead blocked (pushed off it by others), looked for once a second."""
         tol = self.params.goal_tolerance_m
         # who may be within tolerance (a generous bound); np.linalg.norm below decides, as before
         near = _norm(self.goal[idx] - self.pos[idx]) <= tol * (1 + 1e-9) + 1e-12
-        for i in idx[near]:
-            if np.linalg.norm(self.goal[i] - self.pos[i]) > tol:
-                continue
+        stalled = ((_norm(self.vel[idx]) < STALLED_MPS) & ~self._on_corner[idx]
+                   & (self.t_s - self._checked_s[idx] >= 1.0))
+        for k in np.flatnonzero(near | self._on_corner[idx] | stalled):
+            i = idx[k]
             if self.mode[i] == GATHER:
                 continue  # holds its slot (and comes back if pushed away)
-            k = self._route_idx[i] + 1
-            if k >= len(self._routes[i]):
-                if not self._route_loop[i]:
-                    self.mode[i] = STATIC
-                    self.vel[i] = 0.0
-                    continue
-                k = 0
-            self._route_idx[i] = k
-            self.goal[i] = self._routes[i][k]
+            if self._on_corner[i]:
+                self._pass_corner(i)
+            elif np.linalg.norm(self.goal[i] - self.pos[i]) <= tol:
+                self._next_point(i)
+            elif stalled[k]:
+                self._checked_s[i] = self.t_s
+                if not self.walkways.clear(self.pos[i], self.goal[i], self.radius[i]):
+                    self._steer(i)
+
+    def _next_point(self, i: int) -> None:
+        k = self._route_idx[i] + 1
+        if k >= len(self._routes[i]):
+            if not self._route_loop[i]:
+                self.mode[i] = STATIC
+                self.vel[i] = 0.0
+                return
+            k = 0
+        self._route_idx[i] = k
+        self._steer(i)
+
+    def _steer(self, i: int) -> None:
+        """Head for the current route point, by the corners of a way round obstacles where the
+        straight way is blocked (`Walkways.via`)."""
+        point = self._routes[i][self._route_idx[i]]
+        self._detours[i] = self.walkways.via(self.pos[i], point)
+        self._on_corner[i] = bool(self._detours[i])
+        self.goal[i] = self._detours[i][0] if self._detours[i] else point
+
+    def _pass_corner(self, i: int) -> None:
+        detour = self._detours[i]
+        after = detour[1] if len(detour) > 1 else self._routes[i][self._route_idx[i]]
+        if self.walkways.clear(self.pos[i], after, self.radius[i]):
+            detour.pop(0)
+            self._on_corner[i] = bool(detour)
+            self.goal[i] = after
 
     def _update_yaw(self, dt: float, robot: np.ndarray | None) -> None:
         speed = _norm(self.vel)

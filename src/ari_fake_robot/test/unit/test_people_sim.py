@@ -384,3 +384,49 @@ def test_norm_and_obstacle_query_are_the_numpy_arithmetic():
     assert np.array_equal(d, field.dist[row, col])
     assert np.array_equal(n, np.divide(g, norm, out=np.zeros_like(g), where=norm > 1e-9))
     assert (n == 0).all(axis=1).any() and (n != 0).any()
+
+
+def two_rooms(people):
+    """A dividing wall at x = 0, its doorway between y = 1 and 2."""
+    world = make_world(people)
+    data = {"name": "t", "bounds": [-5, -5, 5, 5], "robot": {"pose": [-4.0, -4.0, 0.0]},
+            "walls": [{"points": [[-5, -5], [5, -5], [5, 5], [-5, 5], [-5, -5]]},
+                      {"points": [[0, -5], [0, 1]]}, {"points": [[0, 2], [0, 5]]}],
+            "people": list(people)}
+    return world.from_dict(data)
+
+
+def test_a_walker_to_the_other_room_goes_through_the_doorway():
+    """Straight at the goal, the social force held them against the wall (campaign 20165)."""
+    world = two_rooms([{"id": "a", "pose": [-3, -3, 0],
+                        "motion": {"type": "social_force", "goal": [3, -3]}}])
+    sim = sim_of(world)
+    grid = world.occupancy(0.05)
+    hits = []
+    run(sim, 25.0, record=lambda s: hits.append(grid.is_occupied(*s.pos[0])))
+    p = by_id(sim)["a"]
+    assert math.hypot(p.x - 3, p.y + 3) < 0.3, p
+    assert not any(hits), "the walker entered the wall"
+
+
+def test_a_loop_through_the_doorway_goes_round_and_round():
+    world = two_rooms([{"id": "w", "pose": [-3, -3, 0], "motion": {
+        "type": "waypoints", "waypoints": [[3, -3], [-3, -3]], "speed_mps": 1.0, "loop": True}}])
+    sim = sim_of(world)
+    sides = []
+    run(sim, 60.0, record=lambda s: sides.append(int(s.pos[0, 0] > 0)))
+    crossings = int(np.sum(np.diff(sides) != 0))
+    assert crossings >= 3, f"the walker should pass the doorway again and again: {crossings}"
+
+
+def test_a_walker_pushed_off_their_way_finds_another():
+    """Campaign episode 20019: a walker looping through a doorway was pushed beside it by
+    others, and their straight way on then met the wall: they stood against it for good."""
+    world = two_rooms([{"id": "w", "pose": [3, 0, 0], "motion": {
+        "type": "social_force", "goal": [-3, 3]}}])
+    sim = sim_of(world)
+    assert not sim._on_corner[0]  # straight through the doorway
+    sim.pos[0] = (1.0, 3.0)  # pushed up beside the doorway: the wall now between
+    run(sim, 25.0)
+    p = by_id(sim)["w"]
+    assert math.hypot(p.x + 3, p.y - 3) < 0.3, p

@@ -58,6 +58,7 @@ from social_mpc_nav.social import GroupState, PersonState, wrap_angle
 if TYPE_CHECKING:
     from social_mpc_nav.mpc import Problem
 
+BESIDE_GOAL_M = 0.5  # this close to a final pose behind it, the robot goes there without its yaw
 SWEEP_DT_S = 0.05  # the safety check's time step along the stopping arc (s): 5 cm at 1 m/s
 # headings the safety check looks at, either side, when every arc of the MPC's command is
 # refused: the robot turns in place towards the nearest one clear ahead (rad)
@@ -185,6 +186,7 @@ class Navigator:
         self.controller = controller if controller is not None else MpcController(config, bounds)
         self.goal: Goal | None = None
         self.u_prev = np.zeros(2)
+        self.v_base = 0.0  # the base's forward speed as it follows our commands (m/s)
         self.memory: dict[str, tuple[float, PersonState]] = {}
         self.group_memory: dict[str, dict[str, float]] = {}  # group -> member -> last seen in it
         self._reset_goal_state()
@@ -248,6 +250,7 @@ class Navigator:
         self.cancel()
         self._reset_goal_state()
         self.u_prev = np.zeros(2)
+        self.v_base = 0.0
         self.memory.clear()
         self.group_memory.clear()
 
@@ -388,8 +391,8 @@ class Navigator:
             status = Status.INVALID_GOAL if err.kind == "invalid" else Status.UNREACHABLE
             return self._end(status, str(err), dist)
         is_final = math.hypot(target[0] - final[0], target[1] - final[1]) < 1e-6
-        v, w = self.controller.control(self._control_input(obs, target, final,
-                                                           is_final and heading))
+        v, w = self.controller.control(self._control_input(
+            obs, target, final, is_final and heading and self._ahead(obs, final)))
         if not (math.isfinite(v) and math.isfinite(w)):
             return self._end(Status.FAILED, f"the {self.controller.name} returned a non-finite "
                              f"command ({v}, {w}); stopped", dist)
@@ -401,6 +404,7 @@ class Navigator:
     # -- helpers ---------------------------------------------------------------------------
     def _stop(self, distance: float = math.nan, phase: str = "idle") -> Command:
         self.u_prev = np.zeros(2)
+        self._follow(0.0)
         return Command(0.0, 0.0, distance, None, phase)
 
     def _end(self, status: Status, message: str, distance: float = math.nan) -> Command:
@@ -418,7 +422,14 @@ class Navigator:
         v = float(np.clip(v, self.u_prev[0] - dv, self.u_prev[0] + dv)) if v != 0.0 else 0.0
         w = float(np.clip(w, self.u_prev[1] - dw, self.u_prev[1] + dw))
         self.u_prev = np.array([v, w])
+        self._follow(v)
         return Command(v, w, distance, None, phase)
+
+    def _follow(self, v: float) -> None:
+        """The base's speed one period on: it ramps to a command at its acceleration, a stop
+        included (which `_command` sends at once)."""
+        dv = self.bounds.accel_lin / self.cfg.node.rate_hz
+        self.v_base = float(np.clip(v, self.v_base - dv, self.v_base + dv))
 
     def _check_target(self, obs: Observation) -> Command | None:
         goal = self.goal
@@ -605,6 +616,18 @@ class Navigator:
                             tuple(self._all_groups(obs)), frozenset(released), groups,
                             obs.static_mask, obs.obstacles)
 
+    @staticmethod
+    def _ahead(obs: Observation, final: tuple[float, float, float]) -> bool:
+        """False when the final pose is within ``BESIDE_GOAL_M`` and more than 90 degrees off
+        the robot's heading: it is reached without its heading, then turned to. With it, the
+        MPC's heading term held a robot already facing the final yaw 0.33 m beside the goal,
+        backing and turning by centimetres until the watchdog gave up (campaign episode
+        20385). Farther away the heading stays: without it, a robot held back by someone
+        standing at the goal crept round them for ever."""
+        x, y, th = obs.robot
+        return (math.hypot(final[0] - x, final[1] - y) > BESIDE_GOAL_M
+                or abs(wrap_angle(math.atan2(final[1] - y, final[0] - x) - th)) < math.pi / 2)
+
     def _release_targets(self, obs: Observation) -> set[str]:
         """Ids whose spaces weaken near the end: the JOIN target (person or group members), and
         in every mode the people whose personal space at the final pose exceeds ``release_level``
@@ -759,16 +782,26 @@ class Navigator:
         heading whose arc grazed the jamb's corner, refused each period, until the watchdog
         gave up (campaign episode 20366)."""
         if v == 0.0:
-            return v, w
+            return self._stop_turning(obs, w)
         if self._move_ok(obs, v):
             for scale in (1.0, 0.5, 0.25):
                 if self._stops_clear(obs, scale * v, w):
                     return scale * v, w
-            return 0.0, self._turn_to_clear(obs, v, w)
+            return self._stop_turning(obs, self._turn_to_clear(obs, v, w))
         back = 0.5 * self.bounds.v_min
         if back < 0.0 and self._inside_intimate(obs) and self._move_ok(obs, back):
             return back, w
-        return 0.0, w
+        return self._stop_turning(obs, w)
+
+    def _stop_turning(self, obs: Observation, w: float) -> tuple[float, float]:
+        """No forward speed, and the turn ``w``, unless the base, still rolling from its last
+        command while it brakes, would curve into an obstacle with it and not without it: then
+        no turn until it stands. Turning as it braked at 0.7 m/s took a robot into a doorway's
+        jamb (campaign episode 20027)."""
+        if (self.v_base == 0.0 or w == 0.0 or self._stops_clear(obs, 0.0, w)
+                or not self._stops_clear(obs, 0.0, 0.0)):
+            return 0.0, w
+        return 0.0, 0.0
 
     def _turn_to_clear(self, obs: Observation, v: float, w: float) -> float:
         """The turn rate, in place, towards the nearest heading from which a quarter of ``v``
@@ -783,17 +816,20 @@ class Navigator:
         return w
 
     def _stops_clear(self, obs: Observation, v: float, w: float) -> bool:
-        """Whether the base, holding (v, w) for two control periods (the command's latency) and
-        then braking at its deceleration along the same arc, keeps its edge ``safety_margin_m``
-        from the static and seen obstacles (or, already closer, does not go deeper), and its
-        centre out of the safety disks of `_move_ok` (or no deeper into one). The MPC's own
-        collision term is a soft cost sampled every ``mpc.dt_s``: at full speed it let the base
-        cut the end of a wall at a doorway, and `_move_ok`'s two periods ahead let it follow a
-        walker at 1 m/s into them when they stopped at a doorway (campaign episode 20336)."""
+        """Whether the base, going from its speed (`v_base`) to (v, w) at its acceleration for
+        two control periods (the command's latency), then braking along the same arc, keeps its
+        edge ``safety_margin_m`` from the static and seen obstacles (or, already closer, does
+        not go deeper), and its centre out of the safety disks of `_move_ok` (or no deeper into
+        one). The MPC's own collision term is a soft cost sampled every ``mpc.dt_s``: at full
+        speed it let the base cut the end of a wall at a doorway, and `_move_ok`'s two periods
+        ahead let it follow a walker at 1 m/s into them when they stopped at a doorway (campaign
+        episode 20336)."""
         x, y, th = obs.robot
         disks = [(cx, cy, reach, math.hypot(cx - x, cy - y)) for cx, cy, reach in self._disks(obs)]
-        react_s = 2.0 / self.cfg.node.rate_hz
-        brake_s = abs(v) / self.bounds.accel_lin
+        react_s, accel = 2.0 / self.cfg.node.rate_hz, self.bounds.accel_lin
+        v_now = self.v_base  # the base ramps from here to v within the latency
+        v_react = v_now + float(np.clip(v - v_now, -accel * react_s, accel * react_s))
+        brake_s = abs(v_react) / accel
         # F_obs = r - d: above this value the edge is within safety_margin_m of an obstacle
         edge = self.cfg.mpc.inflation_m - self.cfg.mpc.safety_margin_m
         limit = max(edge, obs.obstacles.value(x, y, 1.0)) + SWEEP_TOLERANCE
@@ -801,9 +837,12 @@ class Navigator:
         dt = (react_s + brake_s) / steps
         for k in range(steps):
             t = (k + 0.5) * dt
-            scale = 1.0 if t <= react_s else max(1.0 - (t - react_s) / brake_s, 0.0)
-            x, y = x + dt * scale * v * math.cos(th), y + dt * scale * v * math.sin(th)
-            th += dt * scale * w
+            if t <= react_s:
+                speed = v_now + float(np.clip(v - v_now, -accel * t, accel * t))
+            else:
+                speed = math.copysign(max(abs(v_react) - accel * (t - react_s), 0.0), v_react)
+            x, y = x + dt * speed * math.cos(th), y + dt * speed * math.sin(th)
+            th += dt * (speed / v if v != 0.0 else 1.0) * w
             if obs.obstacles.value(x, y, 1.0) > limit:
                 return False
             for cx, cy, reach, now in disks:

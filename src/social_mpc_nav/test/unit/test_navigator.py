@@ -265,6 +265,50 @@ def test_the_safety_stop_keeps_the_robot_out_of_a_groups_o_space(config, bounds,
     assert nav._safety(group, -0.2, 0.0)[0] == -0.2  # backing out of it is
 
 
+def test_a_goal_just_beside_and_behind_the_robot_is_reached(config, bounds, box_world):
+    """Campaign episode 20385: the robot faced the final yaw 0.33 m beside its goal, a wall
+    0.5 m to the goal's side and someone 1.1 m behind it. Held to that heading, the MPC backed
+    and turned by centimetres until the watchdog gave up; it now goes there, then turns."""
+    mask = box_world(8.0, 6.0, blocks=((0.65, -3.0, 0.75, 3.0),))
+    cost = Grid(obstacle_cost(mask.data, mask.resolution_m,
+                              bounds.radius_m + config.mpc.inflation_m),
+                mask.origin_x, mask.origin_y, mask.resolution_m)
+    goal = Goal(Target.POSE, Mode.GO_TO, pose=(0.17, -0.52, 0.59))
+    person = PersonState(-0.30, -1.43, 0.0, id="p2")
+    out, _ = run_navigator(Navigator(config, bounds), (0.10, -0.19, 0.7), goal,
+                           lambda t, pose: Observation(t, pose, {"p2": person}, {}, mask, cost),
+                           300, DT)
+    assert out is not None and out.status == Status.SUCCEEDED, out
+
+
+def test_the_safety_check_counts_the_speed_the_base_still_has(config, bounds, box_world):
+    """A stop is sent at once, but the base brakes at its deceleration (campaign episode 20027:
+    stopped at 0.7 m/s and turning, it rolled into a doorway's jamb). From standstill, full
+    speed towards a wall 0.55 m ahead is safe (the base only ramps up in the latency); at full
+    speed it is not. Braking at 0.7 m/s, a turn towards a wall beside the robot waits until the
+    base stands; a turn away from it does not."""
+    mask = box_world(8.0, 6.0, blocks=((1.0, -3.0, 1.2, 3.0), (-1.0, 0.35, 1.0, 0.6)))
+    cost = Grid(obstacle_cost(mask.data, mask.resolution_m,
+                              bounds.radius_m + config.mpc.inflation_m),
+                mask.origin_x, mask.origin_y, mask.resolution_m)
+    nav = Navigator(config, bounds)
+    ahead = Observation(0.0, (1.0 - bounds.radius_m - 0.55, -1.5, 0.0), {}, {}, mask, cost)
+    assert nav._safety(ahead, bounds.v_max, 0.0)[0] == bounds.v_max  # from standstill
+    nav.v_base = bounds.v_max
+    assert nav._safety(ahead, bounds.v_max, 0.0)[0] < bounds.v_max
+    beside = Observation(0.0, (-0.5, 0.0, 0.0), {}, {}, mask, cost)
+    nav.v_base = 0.7
+    assert nav._safety(beside, 0.0, 2.0) == (0.0, 0.0)  # would curve into the wall
+    assert nav._safety(beside, 0.0, -2.0) == (0.0, -2.0)  # curves away from it
+    nav.v_base = 0.0
+    assert nav._safety(beside, 0.0, 2.0) == (0.0, 2.0)  # standing: a turn in place is safe
+    nav._command(0.0, 0.0, 1.0, "stop")  # one period on, the base is still slower than before
+    assert nav.v_base == 0.0
+    nav.v_base = 0.7
+    nav._command(0.0, 0.0, 1.0, "stop")
+    assert nav.v_base == pytest.approx(0.7 - bounds.accel_lin / config.node.rate_hz)
+
+
 def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_a_wall(
         config, bounds, box_world):
     """A wall 0.55 m ahead of the robot's edge: the next two control periods at full speed
@@ -278,6 +322,7 @@ def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_a_wall
     nav = Navigator(config, bounds)
     at = lambda th: Observation(0.0, (x, 0.0, th), {}, {}, mask, cost)  # noqa: E731
     v = bounds.v_max
+    nav.v_base = v  # driving at full speed already
     assert nav._move_ok(at(0.0), v)  # the first move alone is clear
     assert nav._safety(at(0.0), v, 0.0)[0] == pytest.approx(0.5 * v)
     assert nav._safety(at(math.pi / 2), v, 0.0)[0] == v  # along the wall
@@ -285,7 +330,8 @@ def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_a_wall
     assert nav._safety(at(math.pi), v, 0.0)[0] == v  # away from it
     close = Observation(0.0, (1.0 - bounds.radius_m - 0.05, 0.0, 0.0), {}, {}, mask, cost)
     assert nav._safety(close, v, 0.0)[0] == 0.0
-    assert nav._safety(close, -0.2, 0.0)[0] == -0.2  # backing away from it
+    nav.v_base = 0.0
+    assert nav._safety(close, -0.2, 0.0)[0] == -0.2  # backing away from it, once standing
     # grazing: passing a wall's end with the edge 2 cm from it, as the map's distance field
     # measures it (the fake ARI's exact clearance may be less: the cells blur the wall's end)
     end = box_world(8.0, 6.0, blocks=((1.0, -3.0, 1.2, 0.0),))
@@ -293,6 +339,7 @@ def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_a_wall
                                   bounds.radius_m + config.mpc.inflation_m),
                     end.origin_x, end.origin_y, end.resolution_m)
     graze = Observation(0.0, (0.5, 0.27, 0.0), {}, {}, end, end_cost)
+    nav.v_base = v
     assert end_cost.value(1.1, 0.27, 1.0) == pytest.approx(
         config.mpc.inflation_m - 0.02, abs=0.01)
     assert nav._safety(graze, v, 0.0)[0] < v
@@ -325,17 +372,19 @@ def test_the_safety_check_slows_the_base_where_it_could_not_stop_short_of_someon
         config, bounds, hall):
     """Campaign episode 20336: the robot followed a walker at 1 m/s, 1 m behind, and they
     stopped at a doorway. Two control periods ahead stay out of their intimate space, but the
-    brake from full speed takes 0.5 m more: the speed drops so that it stops outside it; far
-    enough behind, or beside them, full speed stays."""
+    brake from full speed takes 0.5 m more: the speed drops so that it stops outside it, or to
+    none where even that is too late; far enough behind, or beside them, full speed stays."""
     nav = Navigator(config, bounds)
     v, reach = bounds.v_max, config.modes.intimate_radius_m + bounds.radius_m
+    nav.v_base = v  # following at full speed
 
     def at(gap, lateral=0.0):
         person = PersonState(reach + gap, lateral, 0.0, id="p")
         return Observation(0.0, (0.0, 0.0, 0.0), {"p": person}, {}, *hall)
 
     assert nav._move_ok(at(0.3), v)  # the next move alone keeps out of their space
-    assert 0.0 < nav._safety(at(0.3), v, 0.0)[0] < v
+    assert 0.0 < nav._safety(at(0.6), v, 0.0)[0] < v
+    assert nav._safety(at(0.3), v, 0.0)[0] == 0.0  # only braking at once stops in time
     assert nav._safety(at(1.0), v, 0.0)[0] == v
     assert nav._safety(at(0.3, lateral=reach + 0.05), v, 0.0)[0] == v  # passing beside them
     assert nav._safety(at(0.05), v, 0.0)[0] == 0.0

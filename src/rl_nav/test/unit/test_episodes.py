@@ -166,3 +166,16 @@ def test_the_env_action_of_a_command(env):
     assert (v, w) == pytest.approx((0.25, -0.3), abs=1e-6)
     with pytest.raises(ValueError, match="build the env with the policy's action kind"):
         run_policy(Steer(), None, cont)
+
+
+@pytest.mark.parametrize("seed, failure", [
+    (20027, "braking at 0.7 m/s while it turned, the robot hit a doorway's jamb"),
+    (20385, "held to the final yaw 0.33 m beside the goal, the MPC gave up"),
+    (20221, "walkers bound for the other room stood in the doorway for good"),
+    (20409, "walkers pushed back from a doorway ringed the goal"),
+])
+def test_campaign_episodes_traced_when_they_failed_now_succeed(mpc, env, seed, failure):
+    """`./spring eval`'s own episodes (its default seeds), each once a failure of the MPC; see
+    rl_nav's README for the campaign."""
+    result = mpc.run(generate_scenario(seed, env.robot_radius_m, ScenarioConfig()), seed)
+    assert result.outcome == "success", f"{seed} ({failure}): {result.outcome}, {result.message}"

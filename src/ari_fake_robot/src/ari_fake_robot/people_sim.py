@@ -16,8 +16,12 @@ numpy arrays and advances them with `step(t_s, dt_s, robot_xy, robot_radius_m)`:
   runs). A wave or a point is a gesture held for its ``duration_s`` (right arm; the head camera
   draws it), nothing else changes: a pointing person keeps facing where they faced.
 
-The same arrays serve a reinforcement-learning simulator: one step is a few vectorised numpy
-operations over all people (O(N^2) pairs, N ~ 10-50).
+The same arrays serve a reinforcement-learning simulator, where a step's cost matters: the
+forces and the integration (O(N^2) pairs, N ~ 10-50) are a numba kernel (`_social_force` and
+its helpers; compiled once per machine, ``cache=True``), which loops over the people instead of
+paying numpy's per-call overhead dozens of times a step. `PeopleSimulation._integrate_reference`
+is the straightforward vectorised numpy version it is tested against (to float rounding: some
+sums are added up in another order) and the fallback for non-finite input.
 
 Example:
     sim = PeopleSimulation(world, PeopleSimParams(), np.random.default_rng(0))
@@ -35,6 +39,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
+from numba import njit
 from scipy.ndimage import distance_transform_edt
 from spring_common.people import Posture, wrap_angle
 
@@ -44,6 +49,7 @@ STATIC, WALK, GATHER = 0, 1, 2
 EVENT_TYPES = ("arrive", "leave", "say", "walk_to", "join_group", "look_at_robot", "wave", "point")
 GESTURES = ("none", "wave", "point")  # PersonState.gesture; index = the gesture array's value
 _POSTURES = {int(p): p for p in Posture}  # Posture(code), without the enum call's cost
+_STANDING = int(Posture.STANDING)  # a plain int: what the kernel compares against
 
 
 @dataclass(frozen=True)
@@ -94,7 +100,7 @@ class ObstacleField:
         gy, gx = np.gradient(finite, res_m)
         self.grad = np.stack([gx, gy], axis=-1)
         n = _norm(self.grad, keepdims=True)  # the unit directions per cell, as `query` gives them
-        self._unit = np.divide(self.grad, n, out=np.zeros_like(self.grad), where=n > 1e-9)
+        self.unit = np.divide(self.grad, n, out=np.zeros_like(self.grad), where=n > 1e-9)
 
     @classmethod
     def from_world(cls, world: Any, res_m: float) -> ObstacleField:
@@ -107,7 +113,7 @@ class ObstacleField:
         ij = np.floor((xy - self.origin) / self.res).astype(int)
         col = np.clip(ij[:, 0], 0, w - 1)
         row = np.clip(ij[:, 1], 0, h - 1)
-        return self.dist[row, col], self._unit[row, col]
+        return self.dist[row, col], self.unit[row, col]
 
 
 class PeopleSimulation:
@@ -137,6 +143,7 @@ class PeopleSimulation:
             for m in g.members:
                 self._person_index(m, f"groups[{g.id}]")
         self.field = ObstacleField.from_world(world, self.params.grid_resolution_m)
+        self._coef = _force_coefficients(self.params)
         self.reset()
 
     def reset(self) -> None:
@@ -161,6 +168,7 @@ class PeopleSimulation:
         self.gesture_target = np.zeros((n, 2))
         self._routes: list[list[np.ndarray]] = [[] for _ in range(n)]
         self._route_idx = np.zeros(n, dtype=int)
+        self._route_len = np.zeros(n, dtype=int)           # len(self._routes[i])
         self._route_loop = np.zeros(n, dtype=bool)
         self.t_s = 0.0
         self._speech: list[Utterance] = []
@@ -215,6 +223,7 @@ class PeopleSimulation:
             self.mode[i] = STATIC
             return
         self._routes[i] = pts
+        self._route_len[i] = len(pts)
         self._route_idx[i] = 0
         self._route_loop[i] = loop
         self.goal[i] = pts[0]
@@ -348,6 +357,23 @@ class PeopleSimulation:
         self._update_yaw(dt_s, robot)
 
     def _integrate(self, dt: float, robot: np.ndarray | None, robot_r: float) -> None:
+        """Forces, velocities and positions of the present people by `dt` (the kernel), then
+        their routes; `_integrate_reference` where an input is not finite."""
+        f = self.field
+        has_robot = robot is not None
+        rx, ry = (float(robot[0]), float(robot[1])) if has_robot else (0.0, 0.0)
+        ok, moved = _social_force(
+            self.pos, self.vel, self.present, self.mode, self.posture, self.goal, self.speed,
+            self.avoid, self.radius, self.group, self._route_idx, self._route_len,
+            self._route_loop, dt, self._coef, has_robot, rx, ry, robot_r, f.dist, f.unit,
+            float(f.origin[0]), float(f.origin[1]), f.res)
+        if not ok:
+            self._integrate_reference(dt, robot, robot_r)
+        elif moved.size:
+            self._advance_routes(moved)
+
+    def _integrate_reference(self, dt: float, robot: np.ndarray | None, robot_r: float) -> None:
+        """`_integrate` in plain vectorised numpy: what the kernel is tested against."""
         p = self.params
         idx = np.flatnonzero(self.present)
         if idx.size == 0:
@@ -512,3 +538,179 @@ class PeopleSimulation:
         """Utterances due since the last call."""
         out, self._speech = self._speech, []
         return out
+
+
+# -- the kernel: `_integrate_reference`'s arithmetic, compiled -------------------------------
+def _force_coefficients(p: PeopleSimParams) -> np.ndarray:
+    """The parameters `_social_force` reads, in its order (one array: one argument to pass);
+    taken at construction, like the obstacle field."""
+    return np.array([p.relaxation_time_s, p.slowdown_radius_m, p.person_repulsion_mps2,
+                     p.person_repulsion_range_m, p.anisotropy, p.group_repulsion_scale,
+                     p.obstacle_repulsion_mps2, p.obstacle_repulsion_range_m,
+                     p.robot_repulsion_mps2, p.robot_repulsion_range_m, p.interaction_range_m,
+                     p.pass_right_bias, p.max_speed_factor], dtype=float)
+
+
+@njit(cache=True)
+def _social_force(pos, vel, present, mode, posture, goal, speed, avoid, radius, group,
+                  route_idx, route_len, route_loop, dt, coef, has_robot, rx, ry, robot_r, dist,
+                  unit, origin_x, origin_y, res):  # pragma: no cover - compiled
+    """`_integrate_reference` up to its `_advance_routes`, operation for operation, in place
+    on `pos` and `vel`: (True, the indices of the present people who may move), or (False,
+    nothing changed) where an input is not finite (the reference's job). A pair farther apart
+    than the interaction range adds no force (the reference adds its zero)."""
+    idx = np.flatnonzero(present)
+    if not _finite(idx, pos, vel, goal, speed, radius, has_robot, robot_r):
+        return False, idx[:0]
+    moving = (mode[idx] != STATIC) & (posture[idx] == _STANDING)
+    if not moving.any():
+        vel[idx] = 0.0
+        return True, idx[:0]
+    ex, ey, v0 = _desired(idx, pos, goal, speed, mode, route_idx, route_len, route_loop,
+                          coef[1])  # slowdown_radius_m
+    new_pos, new_vel, d_obst = _step_velocities(idx, moving, ex, ey, v0, pos, vel, speed,
+                                                avoid, radius, group, dt, coef, has_robot, rx,
+                                                ry, robot_r, dist, unit, origin_x, origin_y,
+                                                res)
+    blocked = np.zeros(idx.size, dtype=np.bool_)  # all decided on the positions before
+    for a in range(idx.size):
+        blocked[a] = _blocked(a, idx, new_pos, d_obst, pos, radius, has_robot, rx, ry, robot_r,
+                              dist, origin_x, origin_y, res)
+    for a in range(idx.size):
+        i = idx[a]
+        if blocked[a]:
+            vel[i, 0] = vel[i, 1] = 0.0
+        else:
+            pos[i, 0], pos[i, 1] = new_pos[a, 0], new_pos[a, 1]
+            vel[i, 0], vel[i, 1] = new_vel[a, 0], new_vel[a, 1]
+    return True, idx[moving]
+
+
+@njit(cache=True)
+def _finite(idx, pos, vel, goal, speed, radius, has_robot, robot_r):  # pragma: no cover
+    """Whether every input of the present people (and the robot's radius) is finite."""
+    if has_robot and not np.isfinite(robot_r):
+        return False
+    for i in idx:
+        for v in (pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1], goal[i, 0], goal[i, 1], speed[i],
+                  radius[i]):
+            if not np.isfinite(v):
+                return False
+    return True
+
+
+@njit(cache=True)
+def _cell(x, y, origin_x, origin_y, res, shape):  # pragma: no cover - compiled
+    """`ObstacleField.query`'s cell of a point: (row, col), floored, clipped to the grid."""
+    col = min(max(int(np.floor((x - origin_x) / res)), 0), shape[1] - 1)
+    row = min(max(int(np.floor((y - origin_y) / res)), 0), shape[0] - 1)
+    return row, col
+
+
+@njit(cache=True)
+def _desired(idx, pos, goal, speed, mode, route_idx, route_len, route_loop, slowdown_m
+             ):  # pragma: no cover - compiled
+    """Unit directions to the goals (0 at the goal) and desired speeds, slowing down on the
+    last leg of a route (and into a group slot)."""
+    n = idx.size
+    ex, ey, v0 = np.zeros(n), np.zeros(n), np.empty(n)
+    for a in range(n):
+        i = idx[a]
+        tx, ty = goal[i, 0] - pos[i, 0], goal[i, 1] - pos[i, 1]
+        d = np.sqrt(tx * tx + ty * ty)
+        if d > 1e-9:
+            ex[a], ey[a] = tx / d, ty / d
+        last_leg = mode[i] == GATHER or (not route_loop[i] and route_idx[i] >= route_len[i] - 1)
+        v0[a] = speed[i] * (min(max(d / slowdown_m, 0.0), 1.0) if last_leg else 1.0)
+    return ex, ey, v0
+
+
+@njit(cache=True)
+def _step_velocities(idx, moving, ex, ey, v0, pos, vel, speed, avoid, radius, group, dt, coef,
+                     has_robot, rx, ry, robot_r, dist, unit, origin_x, origin_y, res
+                     ):  # pragma: no cover - compiled
+    """The social force on each present person, their new velocity (capped; zero for who
+    does not move) and position, and their distance to the nearest obstacle now."""
+    tau, _, a_p, b_p, aniso, group_scale, a_o, b_o, a_r, b_r, reach, bias, vmax_factor = coef
+    n = idx.size
+    new_pos, new_vel, d_obst = np.empty((n, 2)), np.empty((n, 2)), np.empty(n)
+    for a in range(n):
+        i = idx[a]
+        fx = (ex[a] * v0[a] - vel[i, 0]) / tau
+        fy = (ey[a] * v0[a] - vel[i, 1]) / tau
+        # people: anisotropic repulsion, weaker within a group
+        sx = sy = head_on = 0.0
+        for b in range(n):
+            j = idx[b]
+            dx, dy = pos[i, 0] - pos[j, 0], pos[i, 1] - pos[j, 1]
+            d = np.sqrt(dx * dx + dy * dy)
+            if b == a or not d < reach:
+                continue
+            nx, ny = dx / max(d, 1e-6), dy / max(d, 1e-6)
+            cos_phi = -(nx * ex[a] + ny * ey[a])
+            w = aniso + (1 - aniso) * (1 + cos_phi) / 2
+            mag = a_p * np.exp((radius[i] + radius[j] - d) / b_p) * w
+            if group[i] == group[j] and group[i] >= 0:
+                mag = mag * group_scale
+            sx += mag * nx
+            sy += mag * ny
+            head_on += mag * max(cos_phi, 0.0)
+        fx += sx
+        fy += sy
+        # walls and furniture
+        row, col = _cell(pos[i, 0], pos[i, 1], origin_x, origin_y, res, dist.shape)
+        d_o, nx, ny = dist[row, col], unit[row, col, 0], unit[row, col, 1]
+        f_o = a_o * np.exp((radius[i] - d_o) / b_o) if d_o < reach else 0.0
+        fx += f_o * nx
+        fy += f_o * ny
+        head_on = head_on + f_o * max(-(nx * ex[a] + ny * ey[a]), 0.0)
+        # the robot
+        if has_robot:
+            dx, dy = pos[i, 0] - rx, pos[i, 1] - ry
+            d_r = np.sqrt(dx * dx + dy * dy)
+            nx, ny = dx / max(d_r, 1e-6), dy / max(d_r, 1e-6)
+            f_r = a_r * np.exp((radius[i] + robot_r - d_r) / b_r) if d_r < reach else 0.0
+            fx += f_r * nx
+            fy += f_r * ny
+            head_on = head_on + f_r * max(-(nx * ex[a] + ny * ey[a]), 0.0)
+        # head-on: passed on the right
+        fx += bias * head_on * ey[a]
+        fy += bias * head_on * -ex[a]
+        # scripted walkers that do not avoid go straight at their speed; the cap
+        if avoid[i]:
+            vx, vy = vel[i, 0] + fx * dt, vel[i, 1] + fy * dt
+        else:
+            vx, vy = ex[a] * v0[a], ey[a] * v0[a]
+        cap = min(1.0, vmax_factor * speed[i] / max(np.sqrt(vx * vx + vy * vy), 1e-9))
+        vx, vy = (vx * cap, vy * cap) if moving[a] else (0.0, 0.0)
+        new_vel[a, 0], new_vel[a, 1] = vx, vy
+        new_pos[a, 0], new_pos[a, 1] = pos[i, 0] + vx * dt, pos[i, 1] + vy * dt
+        d_obst[a] = d_o
+    return new_pos, new_vel, d_obst
+
+
+@njit(cache=True)
+def _blocked(a, idx, new_pos, d_obst, pos, radius, has_robot, rx, ry, robot_r, dist, origin_x,
+             origin_y, res):  # pragma: no cover - compiled
+    """The hard limits: whether the `a`-th present person's step would take them into a wall
+    (closer than half their radius and closer than before), into someone (discs overlapping
+    and closer than before) or into the robot."""
+    i = idx[a]
+    row, col = _cell(new_pos[a, 0], new_pos[a, 1], origin_x, origin_y, res, dist.shape)
+    if dist[row, col] < 0.5 * radius[i] and dist[row, col] < d_obst[a]:
+        return True
+    for b in range(idx.size):
+        j = idx[b]
+        if b == a:
+            continue
+        dx, dy = new_pos[a, 0] - new_pos[b, 0], new_pos[a, 1] - new_pos[b, 1]
+        gap = np.sqrt(dx * dx + dy * dy)
+        ox, oy = pos[i, 0] - pos[j, 0], pos[i, 1] - pos[j, 1]
+        if gap < radius[i] + radius[j] and gap < np.sqrt(ox * ox + oy * oy):
+            return True
+    if has_robot:
+        dx, dy = new_pos[a, 0] - rx, new_pos[a, 1] - ry
+        d_new = np.sqrt(dx * dx + dy * dy)
+        dx, dy = pos[i, 0] - rx, pos[i, 1] - ry
+        return d_new < radius[i] + robot_r and d_new < np.sqrt(dx * dx + dy * dy)
+    return False

@@ -1,5 +1,7 @@
 """PeopleSimulation: social force, groups, events (ROS-free)."""
 
+import copy
+import functools
 import math
 
 import numpy as np
@@ -384,3 +386,89 @@ def test_norm_and_obstacle_query_are_the_numpy_arithmetic():
     assert np.array_equal(d, field.dist[row, col])
     assert np.array_equal(n, np.divide(g, norm, out=np.zeros_like(g), where=norm > 1e-9))
     assert (n == 0).all(axis=1).any() and (n != 0).any()
+
+
+def goals_around(rng, x, y, n):
+    """`n` points within 2 m of (x, y) in x and y, in the room (on its wall for some)."""
+    return np.clip(np.array([x, y]) + rng.uniform(-2, 2, (n, 2)), -10, 10).tolist()
+
+
+def random_crowd(n, seed):
+    """A seeded world of `n` people in a 6 m square with a desk, a few against the east wall:
+    standing, seated, absent, social-force and waypoint walkers (some looping, some walking
+    into the wall), some of each in one of two groups."""
+    rng = np.random.default_rng(seed)
+    people, members = [], ([], [])
+    for k in range(n):
+        x, y = rng.uniform(-3, 3, size=2) if k % 4 else (rng.uniform(9.6, 9.8), rng.uniform(-3, 3))
+        person = {"id": f"p{k}", "pose": [x, y, rng.uniform(-math.pi, math.pi)],
+                  "present": bool(rng.uniform() > 0.1)}
+        kind = rng.integers(4)
+        if kind == 1:
+            person["posture"] = "sitting"
+        elif kind == 2:
+            person["motion"] = {"type": "social_force", "goal": goals_around(rng, x, y, 1)[0],
+                                "speed_mps": rng.uniform(0.5, 1.3)}
+        elif kind == 3:
+            person["motion"] = {"type": "waypoints", "loop": bool(rng.integers(2)),
+                                "waypoints": goals_around(rng, x, y, rng.integers(1, 4)),
+                                "speed_mps": rng.uniform(0.5, 1.3)}
+        if rng.uniform() < 0.4:
+            members[k % 2].append(person["id"])
+        people.append(person)
+    groups = [{"id": f"g{k}", "members": m} for k, m in enumerate(members) if len(m) >= 2]
+    desk = {"name": "desk", "polygon": [[-1.5, -0.4], [1.5, -0.4], [1.5, 0.4], [-1.5, 0.4]]}
+    return make_world(people, groups=groups, obstacles=[desk])
+
+
+def no_fallback(*args):
+    raise AssertionError("the kernel handed finite input to the reference")
+
+
+def step_both(sim, t, robot_xy, robot_r):
+    """One step of `sim` (the kernel) and of a copy stepped by `_integrate_reference`: the copy."""
+    ref = copy.deepcopy(sim, memo={id(sim.world): sim.world, id(sim.field): sim.field})
+    ref._integrate = functools.partial(PeopleSimulation._integrate_reference, ref)
+    sim.step(t, DT, robot_xy, robot_r)
+    ref.step(t, DT, robot_xy, robot_r)
+    return ref
+
+
+@pytest.mark.parametrize("n", [0, 1, 2, 7, 9, 20])
+@pytest.mark.parametrize("robot", [False, True])
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_the_social_force_kernel_matches_the_numpy_reference(n, robot, seed):
+    """Step by step from the same state, the kernel gives the reference's positions,
+    velocities and routes to float rounding (the order of a sum may differ); the robot, if
+    any, drives a circle through the crowd (and is walked into)."""
+    sim = sim_of(random_crowd(n, seed), waypoints_avoid=seed == 1)  # else straight at walls
+    sim._integrate_reference = no_fallback
+    for k in range(120):
+        robot_xy = (2 * math.cos(0.08 * k), 2 * math.sin(0.08 * k)) if robot else None
+        ref = step_both(sim, DT * (k + 1), robot_xy, 0.4)
+        for name in ("pos", "vel", "yaw"):
+            np.testing.assert_allclose(getattr(sim, name), getattr(ref, name), rtol=0,
+                                       atol=1e-9, err_msg=f"{name} at step {k}")
+        for name in ("mode", "goal", "_route_idx"):
+            assert np.array_equal(getattr(sim, name), getattr(ref, name)), (name, k)
+
+
+def counted_reference(sim, calls, *args):
+    calls.append(args)
+    PeopleSimulation._integrate_reference(sim, *args)
+
+
+def test_the_kernel_leaves_non_finite_input_to_the_reference():
+    world = make_world([{"id": "a", "pose": [0, 0, 0], "motion": {
+        "type": "social_force", "goal": [3, 0]}}, {"id": "b", "pose": [1, 0, 0]}])
+    for bad, robot_r in (("vel", 0.3), ("goal", 0.3), (None, math.nan)):
+        sim = sim_of(world)
+        if bad:
+            getattr(sim, bad)[1, 0] = math.nan
+        calls = []
+        sim._integrate_reference = functools.partial(counted_reference, sim, calls)
+        with np.errstate(invalid="ignore"):  # the reference casts NaN cells to int
+            ref = step_both(sim, DT, (2.0, 0.5), robot_r)
+        assert len(calls) == 1, bad
+        for name in ("pos", "vel"):
+            assert np.array_equal(getattr(sim, name), getattr(ref, name), equal_nan=True)

@@ -370,7 +370,7 @@ class PeopleSimulation:
         if not ok:
             self._integrate_reference(dt, robot, robot_r)
         elif moved.size:
-            self._advance_routes(moved)
+            self._advance_routes(moved)  # the kernel's `_near_goal`
 
     def _integrate_reference(self, dt: float, robot: np.ndarray | None, robot_r: float) -> None:
         """`_integrate` in plain vectorised numpy: what the kernel is tested against."""
@@ -444,16 +444,21 @@ class PeopleSimulation:
         new_pos[blocked] = pos[blocked]
         new_vel[blocked] = 0.0
         self.pos[idx], self.vel[idx] = new_pos, new_vel
-        self._advance_routes(idx[moving])
+        self._advance_routes(self._near_goal(idx[moving]))
 
     def _is_last_leg(self, i: int) -> bool:
         return not self._route_loop[i] and self._route_idx[i] >= len(self._routes[i]) - 1
 
-    def _advance_routes(self, idx: np.ndarray) -> None:
+    def _near_goal(self, idx: np.ndarray) -> np.ndarray:
+        """Those of `idx` who may be within tolerance of their goal (a generous bound: the
+        np.linalg.norm of `_advance_routes` decides, as before)."""
         tol = self.params.goal_tolerance_m
-        # who may be within tolerance (a generous bound); np.linalg.norm below decides, as before
-        near = _norm(self.goal[idx] - self.pos[idx]) <= tol * (1 + 1e-9) + 1e-12
-        for i in idx[near]:
+        return idx[_norm(self.goal[idx] - self.pos[idx]) <= tol * (1 + 1e-9) + 1e-12]
+
+    def _advance_routes(self, near: np.ndarray) -> None:
+        """The next waypoint (or a stop) for those of `near` who have reached their goal."""
+        tol = self.params.goal_tolerance_m
+        for i in near:
             if np.linalg.norm(self.goal[i] - self.pos[i]) > tol:
                 continue
             if self.mode[i] == GATHER:
@@ -548,7 +553,7 @@ def _force_coefficients(p: PeopleSimParams) -> np.ndarray:
                      p.person_repulsion_range_m, p.anisotropy, p.group_repulsion_scale,
                      p.obstacle_repulsion_mps2, p.obstacle_repulsion_range_m,
                      p.robot_repulsion_mps2, p.robot_repulsion_range_m, p.interaction_range_m,
-                     p.pass_right_bias, p.max_speed_factor], dtype=float)
+                     p.pass_right_bias, p.max_speed_factor, p.goal_tolerance_m], dtype=float)
 
 
 @njit(cache=True)
@@ -556,9 +561,10 @@ def _social_force(pos, vel, present, mode, posture, goal, speed, avoid, radius, 
                   route_idx, route_len, route_loop, dt, coef, has_robot, rx, ry, robot_r, dist,
                   unit, origin_x, origin_y, res):  # pragma: no cover - compiled
     """`_integrate_reference` up to its `_advance_routes`, operation for operation, in place
-    on `pos` and `vel`: (True, the indices of the present people who may move), or (False,
-    nothing changed) where an input is not finite (the reference's job). A pair farther apart
-    than the interaction range adds no force (the reference adds its zero)."""
+    on `pos` and `vel`: (True, its `_near_goal`: the indices of the present people who may
+    move and may have reached their goal), or (False, nothing changed) where an input is not
+    finite (the reference's job). A pair farther apart than the interaction range adds no force
+    (the reference adds its zero)."""
     idx = np.flatnonzero(present)
     if not _finite(idx, pos, vel, goal, speed, radius, has_robot, robot_r):
         return False, idx[:0]
@@ -583,7 +589,18 @@ def _social_force(pos, vel, present, mode, posture, goal, speed, avoid, radius, 
         else:
             pos[i, 0], pos[i, 1] = new_pos[a, 0], new_pos[a, 1]
             vel[i, 0], vel[i, 1] = new_vel[a, 0], new_vel[a, 1]
-    return True, idx[moving]
+    return True, idx[_near_goal(idx, moving, pos, goal, coef[13])]  # goal_tolerance_m
+
+
+@njit(cache=True)
+def _near_goal(idx, moving, pos, goal, tol):  # pragma: no cover - compiled
+    """`PeopleSimulation._near_goal` of the moving people: a mask over `idx`."""
+    near = np.zeros(idx.size, dtype=np.bool_)
+    for a in range(idx.size):
+        i = idx[a]
+        dx, dy = goal[i, 0] - pos[i, 0], goal[i, 1] - pos[i, 1]
+        near[a] = moving[a] and np.sqrt(dx * dx + dy * dy) <= tol * (1 + 1e-9) + 1e-12
+    return near
 
 
 @njit(cache=True)
@@ -631,7 +648,7 @@ def _step_velocities(idx, moving, ex, ey, v0, pos, vel, speed, avoid, radius, gr
                      ):  # pragma: no cover - compiled
     """The social force on each present person, their new velocity (capped; zero for who
     does not move) and position, and their distance to the nearest obstacle now."""
-    tau, _, a_p, b_p, aniso, group_scale, a_o, b_o, a_r, b_r, reach, bias, vmax_factor = coef
+    tau, _, a_p, b_p, aniso, group_scale, a_o, b_o, a_r, b_r, reach, bias, vmax_factor, _ = coef
     n = idx.size
     new_pos, new_vel, d_obst = np.empty((n, 2)), np.empty((n, 2)), np.empty(n)
     for a in range(n):

@@ -18,10 +18,13 @@ numpy arrays and advances them with `step(t_s, dt_s, robot_xy, robot_radius_m)`:
 
 The same arrays serve a reinforcement-learning simulator, where a step's cost matters: the
 forces and the integration (O(N^2) pairs, N ~ 10-50) are a numba kernel (`_social_force` and
-its helpers; compiled once per machine, ``cache=True``), which loops over the people instead of
-paying numpy's per-call overhead dozens of times a step. `PeopleSimulation._integrate_reference`
-is the straightforward vectorised numpy version it is tested against (to float rounding: some
-sums are added up in another order) and the fallback for non-finite input.
+its helpers), the turning another (`_turn`), compiled once per machine (``cache=True``); they
+loop over the people instead of paying numpy's per-call overhead dozens of times a step.
+`PeopleSimulation._integrate_reference` and `_update_yaw_reference` are the straightforward
+numpy versions they are tested against (the former also the fallback for non-finite input and
+for more than 128 people): the kernels do their arithmetic operation for operation, sums in
+numpy's order, so that they agree bit for bit where numpy's exp is the C library's (the tests
+allow float rounding).
 
 Example:
     sim = PeopleSimulation(world, PeopleSimParams(), np.random.default_rng(0))
@@ -362,15 +365,15 @@ class PeopleSimulation:
         f = self.field
         has_robot = robot is not None
         rx, ry = (float(robot[0]), float(robot[1])) if has_robot else (0.0, 0.0)
-        ok, moved = _social_force(
+        ok, near = _social_force(
             self.pos, self.vel, self.present, self.mode, self.posture, self.goal, self.speed,
             self.avoid, self.radius, self.group, self._route_idx, self._route_len,
             self._route_loop, dt, self._coef, has_robot, rx, ry, robot_r, f.dist, f.unit,
             float(f.origin[0]), float(f.origin[1]), f.res)
         if not ok:
             self._integrate_reference(dt, robot, robot_r)
-        elif moved.size:
-            self._advance_routes(moved)  # the kernel's `_near_goal`
+        elif near.size:
+            self._advance_routes(near)
 
     def _integrate_reference(self, dt: float, robot: np.ndarray | None, robot_r: float) -> None:
         """`_integrate` in plain vectorised numpy: what the kernel is tested against."""
@@ -450,10 +453,12 @@ class PeopleSimulation:
         return not self._route_loop[i] and self._route_idx[i] >= len(self._routes[i]) - 1
 
     def _near_goal(self, idx: np.ndarray) -> np.ndarray:
-        """Those of `idx` who may be within tolerance of their goal (a generous bound: the
-        np.linalg.norm of `_advance_routes` decides, as before)."""
+        """Those of `idx` on a route who may be within tolerance of their goal (a generous
+        bound: the np.linalg.norm of `_advance_routes` decides, as before). Not who gathers
+        into a group: they hold their slot (and come back if pushed away)."""
         tol = self.params.goal_tolerance_m
-        return idx[_norm(self.goal[idx] - self.pos[idx]) <= tol * (1 + 1e-9) + 1e-12]
+        near = _norm(self.goal[idx] - self.pos[idx]) <= tol * (1 + 1e-9) + 1e-12
+        return idx[near & (self.mode[idx] != GATHER)]
 
     def _advance_routes(self, near: np.ndarray) -> None:
         """The next waypoint (or a stop) for those of `near` who have reached their goal."""
@@ -461,8 +466,6 @@ class PeopleSimulation:
         for i in near:
             if np.linalg.norm(self.goal[i] - self.pos[i]) > tol:
                 continue
-            if self.mode[i] == GATHER:
-                continue  # holds its slot (and comes back if pushed away)
             k = self._route_idx[i] + 1
             if k >= len(self._routes[i]):
                 if not self._route_loop[i]:
@@ -474,6 +477,16 @@ class PeopleSimulation:
             self.goal[i] = self._routes[i][k]
 
     def _update_yaw(self, dt: float, robot: np.ndarray | None) -> None:
+        """Everyone turns, at most at the turn rate, to their heading: where they walk, else
+        their group's centre, or the robot while they look at it (the kernel `_turn`)."""
+        has_robot = robot is not None
+        rx, ry = (float(robot[0]), float(robot[1])) if has_robot else (0.0, 0.0)
+        _turn(self.yaw, self.yaw_target, self.vel, self.pos, self.present, self.group,
+              self._group_centre, self.look_until, self.t_s, has_robot, rx, ry,
+              self.params.turn_rate_rad_s * dt)
+
+    def _update_yaw_reference(self, dt: float, robot: np.ndarray | None) -> None:
+        """`_update_yaw` in numpy and Python: what `_turn` is tested against."""
         speed = _norm(self.vel)
         walking = speed > 0.1
         target = self.yaw_target.copy()
@@ -545,7 +558,10 @@ class PeopleSimulation:
         return out
 
 
-# -- the kernel: `_integrate_reference`'s arithmetic, compiled -------------------------------
+# -- the kernels: the references' arithmetic, compiled --------------------------------------
+MAX_ROW = 128  # the most people `_social_force` takes (`_pairwise_sum`'s limit)
+
+
 def _force_coefficients(p: PeopleSimParams) -> np.ndarray:
     """The parameters `_social_force` reads, in its order (one array: one argument to pass);
     taken at construction, like the obstacle field."""
@@ -563,10 +579,10 @@ def _social_force(pos, vel, present, mode, posture, goal, speed, avoid, radius, 
     """`_integrate_reference` up to its `_advance_routes`, operation for operation, in place
     on `pos` and `vel`: (True, its `_near_goal`: the indices of the present people who may
     move and may have reached their goal), or (False, nothing changed) where an input is not
-    finite (the reference's job). A pair farther apart than the interaction range adds no force
-    (the reference adds its zero)."""
+    finite or more than `MAX_ROW` people are present (the reference's job). A pair farther
+    apart than the interaction range adds no force (the reference adds its zero)."""
     idx = np.flatnonzero(present)
-    if not _finite(idx, pos, vel, goal, speed, radius, has_robot, robot_r):
+    if idx.size > MAX_ROW or not _finite(idx, pos, vel, goal, speed, radius, has_robot, robot_r):
         return False, idx[:0]
     moving = (mode[idx] != STATIC) & (posture[idx] == _STANDING)
     if not moving.any():
@@ -589,17 +605,18 @@ def _social_force(pos, vel, present, mode, posture, goal, speed, avoid, radius, 
         else:
             pos[i, 0], pos[i, 1] = new_pos[a, 0], new_pos[a, 1]
             vel[i, 0], vel[i, 1] = new_vel[a, 0], new_vel[a, 1]
-    return True, idx[_near_goal(idx, moving, pos, goal, coef[13])]  # goal_tolerance_m
+    return True, idx[_near_goal(idx, moving, pos, goal, mode, coef[13])]  # goal_tolerance_m
 
 
 @njit(cache=True)
-def _near_goal(idx, moving, pos, goal, tol):  # pragma: no cover - compiled
+def _near_goal(idx, moving, pos, goal, mode, tol):  # pragma: no cover - compiled
     """`PeopleSimulation._near_goal` of the moving people: a mask over `idx`."""
     near = np.zeros(idx.size, dtype=np.bool_)
     for a in range(idx.size):
         i = idx[a]
         dx, dy = goal[i, 0] - pos[i, 0], goal[i, 1] - pos[i, 1]
-        near[a] = moving[a] and np.sqrt(dx * dx + dy * dy) <= tol * (1 + 1e-9) + 1e-12
+        near[a] = (moving[a] and mode[i] != GATHER
+                   and np.sqrt(dx * dx + dy * dy) <= tol * (1 + 1e-9) + 1e-12)
     return near
 
 
@@ -651,12 +668,14 @@ def _step_velocities(idx, moving, ex, ey, v0, pos, vel, speed, avoid, radius, gr
     tau, _, a_p, b_p, aniso, group_scale, a_o, b_o, a_r, b_r, reach, bias, vmax_factor, _ = coef
     n = idx.size
     new_pos, new_vel, d_obst = np.empty((n, 2)), np.empty((n, 2)), np.empty(n)
+    ahead = np.empty(n)  # one person's head-on terms, summed as numpy sums a row
     for a in range(n):
         i = idx[a]
         fx = (ex[a] * v0[a] - vel[i, 0]) / tau
         fy = (ey[a] * v0[a] - vel[i, 1]) / tau
         # people: anisotropic repulsion, weaker within a group
-        sx = sy = head_on = 0.0
+        sx = sy = 0.0
+        ahead[:] = 0.0
         for b in range(n):
             j = idx[b]
             dx, dy = pos[i, 0] - pos[j, 0], pos[i, 1] - pos[j, 1]
@@ -671,9 +690,10 @@ def _step_velocities(idx, moving, ex, ey, v0, pos, vel, speed, avoid, radius, gr
                 mag = mag * group_scale
             sx += mag * nx
             sy += mag * ny
-            head_on += mag * max(cos_phi, 0.0)
+            ahead[b] = mag * max(cos_phi, 0.0)
         fx += sx
         fy += sy
+        head_on = _pairwise_sum(ahead)
         # walls and furniture
         row, col = _cell(pos[i, 0], pos[i, 1], origin_x, origin_y, res, dist.shape)
         d_o, nx, ny = dist[row, col], unit[row, col, 0], unit[row, col, 1]
@@ -707,6 +727,28 @@ def _step_velocities(idx, moving, ex, ey, v0, pos, vel, speed, avoid, radius, gr
 
 
 @njit(cache=True)
+def _pairwise_sum(x):  # pragma: no cover - compiled
+    """``np.add.reduce(x)`` of a float array of at most `MAX_ROW` values, its very order
+    (numpy's pairwise summation: eight running sums), so that the kernel's sums over a row are
+    the reference's to the last bit. Above 128 numpy halves the row, recursively; a recursive
+    function is what numba's cache cannot hold (numba issue 6061: a segfault on loading)."""
+    n = x.size
+    if n < 8:
+        total = 0.0
+        for k in range(n):
+            total += x[k]
+        return total
+    r = x[:8].copy()
+    blocks_end = n - n % 8
+    for k in range(8, blocks_end, 8):
+        r += x[k:k + 8]
+    total = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
+    for k in range(blocks_end, n):
+        total += x[k]
+    return total
+
+
+@njit(cache=True)
 def _blocked(a, idx, new_pos, d_obst, pos, radius, has_robot, rx, ry, robot_r, dist, origin_x,
              origin_y, res):  # pragma: no cover - compiled
     """The hard limits: whether the `a`-th present person's step would take them into a wall
@@ -731,3 +773,23 @@ def _blocked(a, idx, new_pos, d_obst, pos, radius, has_robot, rx, ry, robot_r, d
         dx, dy = pos[i, 0] - rx, pos[i, 1] - ry
         return d_new < radius[i] + robot_r and d_new < np.sqrt(dx * dx + dy * dy)
     return False
+
+
+@njit(cache=True)
+def _turn(yaw, yaw_target, vel, pos, present, group, group_centre, look_until, t_s, has_robot,
+          rx, ry, max_turn):  # pragma: no cover - compiled
+    """`_update_yaw_reference`, operation for operation, in place on `yaw` and `yaw_target`
+    (a present group member belongs to their group's present members)."""
+    for i in range(yaw.size):
+        target = yaw_target[i]
+        if np.sqrt(vel[i, 0] * vel[i, 0] + vel[i, 1] * vel[i, 1]) > 0.1:
+            target = np.arctan2(vel[i, 1], vel[i, 0])
+        elif present[i] and group[i] >= 0:
+            c = group_centre[group[i]]
+            target = np.arctan2(c[1] - pos[i, 1], c[0] - pos[i, 0])
+        if has_robot and look_until[i] > t_s:
+            target = np.arctan2(ry - pos[i, 1], rx - pos[i, 0])
+        yaw_target[i] = target
+        err = (target - yaw[i] + np.pi) % (2.0 * np.pi) - np.pi  # wrap_angle
+        turn = -max_turn if err < -max_turn else max_turn if err > max_turn else err  # np.clip
+        yaw[i] = (yaw[i] + turn + np.pi) % (2.0 * np.pi) - np.pi

@@ -396,7 +396,8 @@ def goals_around(rng, x, y, n):
 def random_crowd(n, seed):
     """A seeded world of `n` people in a 6 m square with a desk, a few against the east wall:
     standing, seated, absent, social-force and waypoint walkers (some looping, some walking
-    into the wall), some of each in one of two groups."""
+    into the wall), some of each in one of two groups; events that make them look at the robot,
+    walk elsewhere, join a group, leave or arrive within the first 4 s."""
     rng = np.random.default_rng(seed)
     people, members = [], ([], [])
     for k in range(n):
@@ -418,7 +419,23 @@ def random_crowd(n, seed):
         people.append(person)
     groups = [{"id": f"g{k}", "members": m} for k, m in enumerate(members) if len(m) >= 2]
     desk = {"name": "desk", "polygon": [[-1.5, -0.4], [1.5, -0.4], [1.5, 0.4], [-1.5, 0.4]]}
-    return make_world(people, groups=groups, obstacles=[desk])
+    events = [random_event(rng, p, [g["id"] for g in groups]) for p in people]
+    return make_world(people, groups=groups, obstacles=[desk], events=events)
+
+
+def random_event(rng, person, group_ids):
+    """An event for `person` within the first 4 s: look at the robot, walk 1 m south, join a
+    group (if there is one), leave or arrive."""
+    kind = str(rng.choice(["look_at_robot", "walk_to", "leave", "arrive"]
+                          + (["join_group"] if group_ids else [])))
+    event = {"t": rng.uniform(0, 4), "person": person["id"], "type": kind}
+    if kind == "look_at_robot":
+        event["duration_s"] = 1.5
+    elif kind == "walk_to":
+        event["goal"] = [person["pose"][0], person["pose"][1] - 1]
+    elif kind == "join_group":
+        event["group"] = str(rng.choice(group_ids))
+    return event
 
 
 def no_fallback(*args):
@@ -426,9 +443,10 @@ def no_fallback(*args):
 
 
 def step_both(sim, t, robot_xy, robot_r):
-    """One step of `sim` (the kernel) and of a copy stepped by `_integrate_reference`: the copy."""
+    """One step of `sim` (the kernels) and of a copy stepped by the references: the copy."""
     ref = copy.deepcopy(sim, memo={id(sim.world): sim.world, id(sim.field): sim.field})
     ref._integrate = functools.partial(PeopleSimulation._integrate_reference, ref)
+    ref._update_yaw = functools.partial(PeopleSimulation._update_yaw_reference, ref)
     sim.step(t, DT, robot_xy, robot_r)
     ref.step(t, DT, robot_xy, robot_r)
     return ref
@@ -437,16 +455,16 @@ def step_both(sim, t, robot_xy, robot_r):
 @pytest.mark.parametrize("n", [0, 1, 2, 7, 9, 20])
 @pytest.mark.parametrize("robot", [False, True])
 @pytest.mark.parametrize("seed", [1, 2, 3])
-def test_the_social_force_kernel_matches_the_numpy_reference(n, robot, seed):
-    """Step by step from the same state, the kernel gives the reference's positions,
-    velocities and routes to float rounding (the order of a sum may differ); the robot, if
-    any, drives a circle through the crowd (and is walked into)."""
+def test_the_kernels_match_the_numpy_reference(n, robot, seed):
+    """Step by step from the same state, the kernels give the references' positions,
+    velocities, headings and routes to float rounding (bit for bit where numpy's exp is the C
+    library's); the robot, if any, drives a circle through the crowd (and is walked into)."""
     sim = sim_of(random_crowd(n, seed), waypoints_avoid=seed == 1)  # else straight at walls
     sim._integrate_reference = no_fallback
     for k in range(120):
         robot_xy = (2 * math.cos(0.08 * k), 2 * math.sin(0.08 * k)) if robot else None
         ref = step_both(sim, DT * (k + 1), robot_xy, 0.4)
-        for name in ("pos", "vel", "yaw"):
+        for name in ("pos", "vel", "yaw", "yaw_target"):
             np.testing.assert_allclose(getattr(sim, name), getattr(ref, name), rtol=0,
                                        atol=1e-9, err_msg=f"{name} at step {k}")
         for name in ("mode", "goal", "_route_idx"):
@@ -470,5 +488,27 @@ def test_the_kernel_leaves_non_finite_input_to_the_reference():
         with np.errstate(invalid="ignore"):  # the reference casts NaN cells to int
             ref = step_both(sim, DT, (2.0, 0.5), robot_r)
         assert len(calls) == 1, bad
-        for name in ("pos", "vel"):
+        for name in ("pos", "vel", "yaw", "yaw_target"):
             assert np.array_equal(getattr(sim, name), getattr(ref, name), equal_nan=True)
+
+
+def test_more_people_than_the_kernel_takes_go_to_the_reference():
+    from ari_fake_robot.people_sim import MAX_ROW
+
+    world = make_world([{"id": f"p{k}", "pose": [0.5 * (k % 30) - 7, 0.5 * (k // 30) - 7, 0],
+                         "motion": {"type": "social_force", "goal": [5, 5]}}
+                        for k in range(MAX_ROW + 1)])
+    sim, calls = sim_of(world), []
+    sim._integrate_reference = functools.partial(counted_reference, sim, calls)
+    ref = step_both(sim, DT, (0.0, 0.0), 0.3)
+    assert len(calls) == 1 and np.array_equal(sim.pos, ref.pos) and (sim.vel != 0).any()
+
+
+def test_pairwise_sum_adds_up_in_numpys_order():
+    """The kernel's row sums are numpy's to the last bit (8 running sums) up to its limit."""
+    from ari_fake_robot.people_sim import MAX_ROW, _pairwise_sum
+
+    rng = np.random.default_rng(5)
+    for n in [*range(20), 63, 64, 127, MAX_ROW]:
+        x = rng.normal(size=(4, n)) * 10.0 ** rng.integers(-6, 6, size=(4, n))
+        assert [_pairwise_sum(row) for row in x] == x.sum(axis=1).tolist(), n

@@ -170,6 +170,7 @@ class Simulation:
         self.wheel_names = list(WHEEL_JOINTS)
         self.world: World | None = None
         self._camera: HeadCamera | None = None  # built at the first camera_frame()
+        self._chains: dict[str, tuple[list[str], tuple[float, ...], np.ndarray]] = {}  # per link
         self.reset(seed, world, t0_s)
 
     # -- episodes ----------------------------------------------------------------------------
@@ -225,8 +226,19 @@ class Simulation:
 
     def link_in_map(self, link: str) -> np.ndarray:
         """4x4 pose of a robot link in map, from the base pose and the joint state."""
-        return pose_matrix(*self.base.pose) @ self.model.transform(
-            self.frames.base, link, self.joint_positions())
+        return pose_matrix(*self.base.pose) @ self._link_in_base(link)
+
+    def _link_in_base(self, link: str) -> np.ndarray:
+        """``model.transform(base, link, joint positions)``, the product of its chain redone
+        only when a joint of the chain has moved (the head mostly rests): the same matrix."""
+        positions = self.joint_positions()
+        names, key, transform = self._chains.get(link) or (
+            [j.name for j in self.model.chain(self.frames.base, link)], None, None)
+        now = tuple(positions.get(name, 0.0) for name in names)
+        if now != key:
+            transform = self.model.transform(self.frames.base, link, positions)
+            self._chains[link] = (names, now, transform)
+        return transform
 
     def camera_optical_in_map(self) -> np.ndarray:
         """4x4 pose in map of the head camera's optical frame (z forward, x right, y down)."""

@@ -225,3 +225,23 @@ def test_step_equals_its_parts_called_one_by_one(model, limits, waiting_room):
             assert (np.array_equal(x, y) if isinstance(y, np.ndarray) else x == y), f.name
         assert a.closest.per_person() == b.closest.per_person()
         assert a.ground_truth() == b.ground_truth()
+
+
+def test_link_poses_equal_the_urdf_chain_as_the_head_moves_and_rests(model, limits):
+    """The chain kept from the last call while its joints rest is what the model computes now,
+    bit for bit, for the camera and its optical frame, the head moving, resting, moving back."""
+    from ari_fake_robot.simulation import pose_matrix
+
+    sim = make(model, limits, room())
+    head = sim.groups["head_controller"]
+    sim.command_joints("head_controller", ["head_1_joint"], [(0.5, [head.upper[0]]),
+                                                             (1.5, [head.lower[0]])])
+    seen = set()
+    for _ in range(100):
+        sim.step(0.3, 0.2, DT, grid=False)
+        for link in (sim.frames.camera, sim.frames.camera_optical):
+            want = pose_matrix(*sim.base.pose) @ model.transform(sim.frames.base, link,
+                                                                 sim.joint_positions())
+            assert np.array_equal(sim.link_in_map(link), want), link
+        seen.add(sim.joint_positions()["head_1_joint"])
+    assert len(seen) > 10 and head.lower[0] in seen, "the head moved, then rested at its limit"

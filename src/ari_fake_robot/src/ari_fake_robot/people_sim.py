@@ -154,6 +154,7 @@ class PeopleSimulation:
                                  self.params.walkway_margin_m)
         self._coef = _force_coefficients(self.params)
         self.reset()
+        _load_kernels()
 
     def reset(self) -> None:
         """Back to the world's start (t = 0, no event applied); cheap: for RL episodes."""
@@ -607,6 +608,29 @@ class PeopleSimulation:
 
 # -- the kernels: the references' arithmetic, compiled --------------------------------------
 MAX_ROW = 128  # the most people `_social_force` takes (`_pairwise_sum`'s limit)
+_kernels_loaded = False
+
+
+def _load_kernels() -> None:
+    """The kernels' first call, once per process, on two walkers: numba loads them from its
+    cache (about 0.5 s; or compiles them, the first time on a machine: seconds) when a
+    simulation is built, not in the first step of a node's timer. That step's stall, and the
+    long step after it, moved someone at the edge of the camera's view out of it (people.test).
+    """
+    global _kernels_loaded
+    if _kernels_loaded:
+        return
+    _kernels_loaded = True
+    from spring_common.world import World  # noqa: PLC0415 - the one use
+
+    walk = {"type": "social_force", "goal": [1.0, 0.0]}
+    world = World.from_dict({"name": "kernels", "bounds": [-2, -2, 2, 2], "walls": [],
+                             "robot": {"pose": [0.0, 1.0, 0.0]}, "people": [
+                                 {"id": "a", "pose": [-1.0, 0.0, 0.0], "motion": walk},
+                                 {"id": "b", "pose": [0.0, -1.0, 0.0], "motion": walk}]})
+    sim = PeopleSimulation(world)
+    sim.step(0.05, 0.05, (0.0, 1.0), 0.3)
+    sim.step(0.1, 0.05)
 
 
 def _force_coefficients(p: PeopleSimParams) -> np.ndarray:

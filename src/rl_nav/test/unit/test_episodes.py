@@ -173,6 +173,7 @@ def test_the_env_action_of_a_command(env):
     (20385, "held to the final yaw 0.33 m beside the goal, the MPC gave up"),
     (20221, "walkers bound for the other room stood in the doorway for good"),
     (20409, "walkers pushed back from a doorway ringed the goal"),
+    (20472, "pressed against a doorway's jamb, the robot stood until the watchdog gave up"),
 ])
 def test_campaign_episodes_traced_when_they_failed_now_succeed(mpc, env, seed, failure):
     """`./spring eval`'s own episodes (its default seeds), each once a failure of the MPC; see

@@ -187,6 +187,7 @@ class Navigator:
         self.goal: Goal | None = None
         self.u_prev = np.zeros(2)
         self.v_base = 0.0  # the base's forward speed as it follows our commands (m/s)
+        self.press_side = 0.0  # pressed against an obstacle: the side it turns to (+1, -1)
         self.memory: dict[str, tuple[float, PersonState]] = {}
         self.group_memory: dict[str, dict[str, float]] = {}  # group -> member -> last seen in it
         self._reset_goal_state()
@@ -781,6 +782,9 @@ class Navigator:
         The turn matters at a door jamb: the MPC's smooth obstacle cost held the robot on a
         heading whose arc grazed the jamb's corner, refused each period, until the watchdog
         gave up (campaign episode 20366)."""
+        pressed = self._pressed(obs)
+        if not pressed:
+            self.press_side = 0.0
         if v == 0.0:
             return self._stop_turning(obs, w)
         if self._move_ok(obs, v):
@@ -791,7 +795,20 @@ class Navigator:
         back = 0.5 * self.bounds.v_min
         if back < 0.0 and self._inside_intimate(obs) and self._move_ok(obs, back):
             return back, w
+        if pressed:  # against a jamb: the MPC's own turns held it there
+            self.press_side = self.press_side or (math.copysign(1.0, w) if w else 1.0)
+            w = self._turn_rate(self.press_side * TURN_CANDIDATES_RAD[-1])
         return self._stop_turning(obs, w)
+
+    def _pressed(self, obs: Observation) -> bool:
+        """Whether the robot's edge is already within ``safety_margin_m`` of an obstacle. There,
+        its next move ahead is refused and the MPC's turns of a few hundredths of a rad/s left
+        and right kept it pressed against a doorway's jamb until the watchdog gave up
+        (campaign episode 20472). It turns in place instead (at the rate for the largest turn
+        `_turn_to_clear` looks at), on the side it first chose (the MPC's side changes from one
+        period to the next), until a move ahead is allowed."""
+        edge = self.cfg.mpc.inflation_m - self.cfg.mpc.safety_margin_m
+        return obs.obstacles.value(obs.robot[0], obs.robot[1], 1.0) > edge
 
     def _stop_turning(self, obs: Observation, w: float) -> tuple[float, float]:
         """No forward speed, and the turn ``w``, unless the base, still rolling from its last
@@ -811,9 +828,12 @@ class Navigator:
             for signed in sorted((turn, -turn), key=lambda t: -t * w):  # the MPC's side first
                 ahead = replace(obs, robot=(x, y, th + signed))
                 if self._stops_clear(ahead, 0.25 * v, 0.0):
-                    return float(np.clip(self.cfg.modes.rotate_gain * signed,
-                                         -self.bounds.omega_max, self.bounds.omega_max))
+                    return self._turn_rate(signed)
         return w
+
+    def _turn_rate(self, heading_error: float) -> float:
+        return float(np.clip(self.cfg.modes.rotate_gain * heading_error,
+                             -self.bounds.omega_max, self.bounds.omega_max))
 
     def _stops_clear(self, obs: Observation, v: float, w: float) -> bool:
         """Whether the base, going from its speed (`v_base`) to (v, w) at its acceleration for

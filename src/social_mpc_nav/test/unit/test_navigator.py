@@ -281,6 +281,32 @@ def test_a_goal_just_beside_and_behind_the_robot_is_reached(config, bounds, box_
     assert out is not None and out.status == Status.SUCCEEDED, out
 
 
+def test_pressed_against_a_jamb_the_robot_turns_towards_a_clear_heading(config, bounds,
+                                                                         box_world):
+    """Campaign episode 20472: the robot's edge on a doorway's jamb, heading past its corner.
+    Every move ahead goes deeper and is refused; the MPC's own turn, a few hundredths of a
+    rad/s either way, held it there for 25 s. It now turns to a heading that leads away."""
+    mask = box_world(8.0, 6.0, blocks=((1.0, -3.0, 1.2, 0.0),))
+    cost = Grid(obstacle_cost(mask.data, mask.resolution_m,
+                              bounds.radius_m + config.mpc.inflation_m),
+                mask.origin_x, mask.origin_y, mask.resolution_m)
+    nav = Navigator(config, bounds)
+    pressed = Observation(0.0, (1.02 - bounds.radius_m, 0.05, -0.2), {}, {}, mask, cost)
+    assert nav._pressed(pressed) and not nav._move_ok(pressed, 0.2)
+    v, w = nav._safety(pressed, 0.2, -0.02)
+    assert v == 0.0 and abs(w) >= 0.1  # not the MPC's -0.02
+    x, y, th = pressed.robot
+    for k in range(20):  # turning in place at the control rate, the MPC's turn alternating
+        v, w = nav._safety(dataclasses.replace(pressed, robot=(x, y, th)), 0.2,
+                           0.02 * (-1) ** k)
+        if v > 0.0:
+            break
+        th += w / config.node.rate_hz
+    assert v > 0.0, f"still pressed against the jamb at heading {th:.2f}"
+    free = Observation(0.0, (-1.0, 1.5, 0.0), {}, {}, mask, cost)
+    assert not nav._pressed(free)
+
+
 def test_the_safety_check_counts_the_speed_the_base_still_has(config, bounds, box_world):
     """A stop is sent at once, but the base brakes at its deceleration (campaign episode 20027:
     stopped at 0.7 m/s and turning, it rolled into a doorway's jamb). From standstill, full

@@ -47,6 +47,7 @@ import numpy as np
 from numba import njit
 from scipy.ndimage import distance_transform_edt
 from spring_common.people import Posture, wrap_angle
+from spring_common.world import World
 
 from ari_fake_robot.people_params import PeopleSimParams
 from ari_fake_robot.walkways import Walkways
@@ -621,8 +622,6 @@ def _load_kernels() -> None:
     if _kernels_loaded:
         return
     _kernels_loaded = True
-    from spring_common.world import World  # noqa: PLC0415 - the one use
-
     walk = {"type": "social_force", "goal": [1.0, 0.0]}
     world = World.from_dict({"name": "kernels", "bounds": [-2, -2, 2, 2], "walls": [],
                              "robot": {"pose": [0.0, 1.0, 0.0]}, "people": [

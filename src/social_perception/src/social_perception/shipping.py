@@ -68,6 +68,23 @@ def ship(
     return save_checkpoint(out or shipped_path(task), net, card)
 
 
+def rescore(task: str, why: str, path: str | Path | None = None) -> Path:
+    """The shipped card's ``check`` scored again on its scenes as rendered now, the network
+    unchanged, with ``why`` and the figures it replaces kept in ``check["rescored"]``. For a
+    change to the simulation that renders the scenes (the fake ARI's people): the full test
+    split's metrics stay those of the data the network was trained and tested on."""
+    path = Path(path or shipped_path(task))
+    net, ck = load_checkpoint(path)
+    card = dict(ck["card"])
+    check = dict(card["check"])
+    data = render_check_scenes(check["scenes"], check["data_config"])
+    previous = {k: v for k, v in check.items() if k not in ("scenes", "data_config")}
+    check["metrics"] = check_metrics(task, net, data, check["data_config"])
+    check["rescored"] = [*previous.pop("rescored", []), {"why": why, "was": previous["metrics"]}]
+    card["check"] = check
+    return save_checkpoint(path, net, card)
+
+
 def compare(card_metrics: Mapping[str, Any], metrics: Mapping[str, Any]) -> list[str]:
     """What differs beyond `CHECK_TOLERANCE` between a card's check and a new one ([] if none)."""
     differences = []

@@ -47,3 +47,21 @@ def test_a_changed_figure_is_reported() -> None:
     card = {"accuracy": 0.80, "macro_f1": 0.70, "geometric": {"accuracy": 0.5}}
     now = {"accuracy": 0.80, "macro_f1": 0.60, "geometric": {"accuracy": 0.5}}
     assert compare(card, now) == ["network macro_f1: card 0.7000, now 0.6000"]
+
+
+def test_rescore_scores_the_check_again_and_keeps_what_it_replaces(tmp_path) -> None:
+    """After a change to the simulation that renders the scenes (`ship.py --rescore WHY`)."""
+    from social_perception.shipping import rescore
+    from social_perception.training import save_checkpoint
+
+    net, ck = load_checkpoint(shipped_path("engagement"))
+    card = dict(ck["card"])
+    stale = {**card["check"]["metrics"], "n": 1}
+    card["check"] = {**card["check"], "scenes": card["check"]["scenes"][:2], "metrics": stale}
+    path = save_checkpoint(tmp_path / "engagement.pt", net, card)
+    rescore("engagement", "the people walk differently", path)
+    check = load_checkpoint(path)[1]["card"]["check"]
+    assert check["rescored"][-1] == {"why": "the people walk differently", "was": stale}
+    data = render_check_scenes(check["scenes"], check["data_config"])
+    assert check["metrics"] == check_metrics("engagement", net, data, check["data_config"])
+    assert check["metrics"]["n"] > 1 and json.loads(path.with_suffix(".card.json").read_text())

@@ -251,7 +251,7 @@ class Navigator:
         self.cancel()
         self._reset_goal_state()
         self.u_prev = np.zeros(2)
-        self.v_base = 0.0
+        self.v_base = self.press_side = 0.0
         self.memory.clear()
         self.group_memory.clear()
 

@@ -115,12 +115,15 @@ class ObstacleField:
         grid = world.occupancy(res_m)
         return cls(grid.data, grid.origin_x, grid.origin_y, grid.resolution_m)
 
+    def cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(rows, cols) of the cells holding points ``xy`` (N, 2), clipped to the grid."""
+        h, w = self.dist.shape
+        ij = np.floor((np.atleast_2d(xy) - self.origin) / self.res).astype(int)
+        return np.clip(ij[:, 1], 0, h - 1), np.clip(ij[:, 0], 0, w - 1)
+
     def query(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(distances (N,), unit directions away from the obstacle (N, 2)) at points (N, 2)."""
-        h, w = self.dist.shape
-        ij = np.floor((xy - self.origin) / self.res).astype(int)
-        col = np.clip(ij[:, 0], 0, w - 1)
-        row = np.clip(ij[:, 1], 0, h - 1)
+        row, col = self.cells(xy)
         return self.dist[row, col], self.unit[row, col]
 
 
@@ -705,7 +708,7 @@ def _finite(idx, pos, vel, goal, speed, radius, has_robot, robot_r):  # pragma: 
 
 @njit(cache=True)
 def _cell(x, y, origin_x, origin_y, res, shape):  # pragma: no cover - compiled
-    """`ObstacleField.query`'s cell of a point: (row, col), floored, clipped to the grid."""
+    """`ObstacleField.cells` of one point: (row, col), floored, clipped to the grid."""
     col = min(max(int(np.floor((x - origin_x) / res)), 0), shape[1] - 1)
     row = min(max(int(np.floor((y - origin_y) / res)), 0), shape[0] - 1)
     return row, col

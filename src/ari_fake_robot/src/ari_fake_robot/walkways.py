@@ -59,9 +59,8 @@ class Walkways:
 
     def _cell(self, xy: np.ndarray) -> tuple[int, int]:
         """(row, col) of ``xy``, clipped to the field."""
-        h, w = self.field.dist.shape
-        col, row = np.floor((xy - self.field.origin) / self.field.res).astype(int)
-        return int(np.clip(row, 0, h - 1)), int(np.clip(col, 0, w - 1))
+        rows, cols = self.field.cells(xy)
+        return int(rows[0]), int(cols[0])
 
     def _centre(self, cell: tuple[int, int]) -> np.ndarray:
         return self.field.origin + (np.array([cell[1], cell[0]]) + 0.5) * self.field.res

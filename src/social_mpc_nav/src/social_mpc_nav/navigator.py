@@ -807,8 +807,12 @@ class Navigator:
         (campaign episode 20472). It turns in place instead (at the rate for the largest turn
         `_turn_to_clear` looks at), on the side it first chose (the MPC's side changes from one
         period to the next), until a move ahead is allowed."""
-        edge = self.cfg.mpc.inflation_m - self.cfg.mpc.safety_margin_m
-        return obs.obstacles.value(obs.robot[0], obs.robot[1], 1.0) > edge
+        return obs.obstacles.value(obs.robot[0], obs.robot[1], 1.0) > self._margin_level()
+
+    def _margin_level(self) -> float:
+        """The obstacle cost F_obs = r - d above which the robot's edge is within
+        ``safety_margin_m`` of an obstacle."""
+        return self.cfg.mpc.inflation_m - self.cfg.mpc.safety_margin_m
 
     def _stop_turning(self, obs: Observation, w: float) -> tuple[float, float]:
         """No forward speed, and the turn ``w``, unless the base, still rolling from its last
@@ -850,9 +854,7 @@ class Navigator:
         v_now = self.v_base  # the base ramps from here to v within the latency
         v_react = v_now + float(np.clip(v - v_now, -accel * react_s, accel * react_s))
         brake_s = abs(v_react) / accel
-        # F_obs = r - d: above this value the edge is within safety_margin_m of an obstacle
-        edge = self.cfg.mpc.inflation_m - self.cfg.mpc.safety_margin_m
-        limit = max(edge, obs.obstacles.value(x, y, 1.0)) + SWEEP_TOLERANCE
+        limit = max(self._margin_level(), obs.obstacles.value(x, y, 1.0)) + SWEEP_TOLERANCE
         steps = max(int(math.ceil((react_s + brake_s) / SWEEP_DT_S)), 1)
         dt = (react_s + brake_s) / steps
         for k in range(steps):

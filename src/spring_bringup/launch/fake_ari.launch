@@ -12,6 +12,8 @@
        doc="the fake ARI's parameters"/>
   <arg name="people_config" default="$(find ari_fake_robot)/config/people.yaml"
        doc="people simulation, perception and ROS4HRI publishing parameters"/>
+  <arg name="people_overrides" default=""
+       doc="a parameter file loaded over people_config: only the values that differ (e.g. a test's wider camera)"/>
   <arg name="robot" default="true" doc="include robot.launch (false if already included)"/>
   <arg name="hold_timeline" default="false"
        doc="people wait and the world's timeline starts on a message on /fake_ari/start_timeline"/>
@@ -24,6 +26,7 @@
   <node pkg="ari_fake_robot" type="fake_ari.py" name="fake_ari" output="screen">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam command="load" ns="people" file="$(arg people_config)"/>
+    <rosparam if="$(eval people_overrides != '')" command="load" ns="people" file="$(arg people_overrides)"/>
     <param name="world_file" value="$(arg world_file)"/>
     <param name="hold_timeline" value="$(arg hold_timeline)"/>
     <param name="camera/enabled" value="$(arg camera)"/>

@@ -38,6 +38,7 @@ perception:                       # what the head camera sees
   dropout_prob: 0.0               # probability of missing a visible person in one cycle, in [0, 1)
   track_timeout_s: 0.5            # a track undetected for longer is lost; the next detection gets new body/face/voice ids (s)
   occlusion_margin_m: 0.4         # walls/furniture hide people (line of sight), except within this of the person, e.g. a chair (m)
+  hearing_range_m: 4.0            # someone speaking within this of the camera is detected out of view too: the microphones (m; 0: never)
 publisher:                        # REP-155 frames and speech
   body_height_standing_m: 0.95    # body_<id> frame (mid-hips) above the floor, standing (m)
   body_height_sitting_m: 0.55     # ... sitting (m)

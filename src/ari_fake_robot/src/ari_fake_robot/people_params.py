@@ -109,6 +109,7 @@ class PerceptionParams:
     dropout_prob: float = 0.0         # probability of missing a visible person in a cycle
     track_timeout_s: float = 0.5      # a track unseen for longer is lost (new ids next time)
     occlusion_margin_m: float = 0.4   # line of sight is not checked this close to the person
+    hearing_range_m: float = 4.0      # a speaker this close is detected out of view too (0: never)
 
     def __post_init__(self) -> None:
         o = "people.perception"
@@ -122,6 +123,7 @@ class PerceptionParams:
             raise ValueError(f"{o}.dropout_prob: {self.dropout_prob!r} must be < 1")
         _check(o, "track_timeout_s", self.track_timeout_s, lo=0.0)
         _check(o, "occlusion_margin_m", self.occlusion_margin_m, lo=0.0)
+        _check(o, "hearing_range_m", self.hearing_range_m, lo=0.0)
 
     @classmethod
     def from_params(cls, data: Mapping[str, Any] | None) -> PerceptionParams:

@@ -2,7 +2,9 @@
 
 A person is detected when within [range_min_m, range_max_m] of the head camera, within its
 horizontal field of view and (given the world's occupancy grid) not hidden behind a wall or
-furniture, unless a random dropout (probability `dropout_prob` per cycle) hides them.
+furniture, unless a random dropout (probability `dropout_prob` per cycle) hides them. A
+person speaking within `hearing_range_m` of it is detected too, in view or not: the robot's
+microphones hear them, so that what they say reaches the dialogue (as exact as the camera here).
 Detections carry optional Gaussian noise on position and heading. Detections feed tracks:
 
 - a track keeps its ids (person id = the world's id, recognised; body/face/voice ids = per track)
@@ -107,6 +109,7 @@ class Perception:
             seen = self.visible(cam, xy)
             if p.dropout_prob > 0.0:
                 seen &= self.rng.random(len(people)) >= p.dropout_prob
+            seen |= self.heard(cam, xy, people)
         else:
             seen = np.zeros(len(people), dtype=bool)
         truth = {q.id: q for q in people}
@@ -125,6 +128,13 @@ class Perception:
             self._tracks[pid] = replace(tr, measured=False, confidence=max(0.0, conf),
                                         speaking=bool(q.speaking) if q is not None else False)
         return [self._tracks[k] for k in sorted(self._tracks)]
+
+    def heard(self, cam: np.ndarray, xy: np.ndarray, people: Sequence[PersonState]) -> np.ndarray:
+        """Whether each person speaks within ``hearing_range_m`` of the camera ((N,) bool).
+        Without it, a speaker just outside the head camera's view went unheard: in the demo,
+        the head glanced away from the group it had joined as p4 asked for the reception desk."""
+        speaking = np.array([bool(q.speaking) for q in people], dtype=bool)
+        return speaking & (np.hypot(*(xy - cam[:2]).T) <= self.params.hearing_range_m)
 
     def _detect(self, t_s: float, q: PersonState) -> None:
         p = self.params

@@ -10,7 +10,8 @@ Every `publish(stamp, observations, groups, utterances)` call (one perception cy
 - per body: latched `/humans/bodies/<id>/posture` (hri_msgs/BodyPosture, on change);
 - per voice: latched `/humans/voices/<id>/is_speaking` (std_msgs/Bool, on change) and
   `/humans/voices/<id>/speech` (hri_msgs/LiveSpeech with `final`) for each utterance of a
-  tracked person (utterances of untracked people are not heard);
+  tracked person (utterances of untracked people are not heard; a speaker within the
+  perception's `hearing_range_m` is tracked);
 - `/humans/interactions/groups` (hri_msgs/Group): one message per group with at least two
   tracked members, listing only the tracked members.
 Publishers of an id are created when it first appears and unregistered when it is lost.

@@ -112,6 +112,24 @@ def test_speaking_is_passed_on():
     assert obs[0].speaking
 
 
+@pytest.mark.parametrize("x, y, speaking, tracked", [
+    (-2.0, 0.0, True, True),     # behind the camera, speaking, within hearing range: heard
+    (0.0, 3.9, True, True),      # beside it
+    (-4.1, 0.0, True, False),    # beyond hearing range
+    (-2.0, 0.0, False, False),   # behind, silent: neither seen nor heard
+])
+def test_a_speaker_out_of_view_is_heard_within_hearing_range(x, y, speaking, tracked):
+    per = perception(fov_rad=math.radians(90), hearing_range_m=4.0)
+    obs = per.observe(0.0, CAM, [person("p", x, y, speaking=speaking)])
+    assert [(o.person_id, o.measured, o.speaking) for o in obs] == (
+        [("p", True, True)] if tracked else [])
+
+
+def test_no_hearing_with_a_zero_range():
+    per = perception(hearing_range_m=0.0)
+    assert per.observe(0.0, CAM, [person("p", -1.0, 0.0, speaking=True)]) == []
+
+
 @pytest.mark.parametrize("cam", [(math.nan, 0.0, 0.0), (0.0, 0.0, math.inf)])
 def test_a_non_finite_camera_pose_detects_nobody(cam):
     per = perception(track_timeout_s=0.2)

@@ -45,6 +45,7 @@ publisher:                        # REP-155 frames and speech
   face_height_standing_m: 1.60    # face_<id> frame above the floor, standing (m)
   face_height_sitting_m: 1.20     # ... sitting (m)
   speech_language: en-GB          # LiveSpeech.language of scripted utterances
+  speech_wait_s: 2.0              # an utterance on a voice just tracked waits this long for its listeners to connect (s)
 labels:                           # social ground truth for training (ground_truth.social_labels; not published)
   facing_max_rad: 0.5             # faces the robot: the robot within this of the person's heading (rad)
   approach_min_mps: 0.2           # approaches: closing speed toward the robot above this (m/s) ...

@@ -139,9 +139,11 @@ class PublisherParams:
     face_height_standing_m: float = 1.60  # face_<id> frame above the floor
     face_height_sitting_m: float = 1.20
     speech_language: str = "en-GB"        # LiveSpeech.language
+    speech_wait_s: float = 2.0            # an utterance waits this long for a listener to connect
 
     def __post_init__(self) -> None:
         o = "people.publisher"
+        _check(o, "speech_wait_s", self.speech_wait_s, lo=0.0)
         for name in ("body_height_standing_m", "body_height_sitting_m",
                      "face_height_standing_m", "face_height_sitting_m"):
             _check(o, name, getattr(self, name), lo=0.0, hi=3.0, lo_open=True)

@@ -11,7 +11,9 @@ Every `publish(stamp, observations, groups, utterances)` call (one perception cy
 - per voice: latched `/humans/voices/<id>/is_speaking` (std_msgs/Bool, on change) and
   `/humans/voices/<id>/speech` (hri_msgs/LiveSpeech with `final`) for each utterance of a
   tracked person (utterances of untracked people are not heard; a speaker within the
-  perception's `hearing_range_m` is tracked);
+  perception's `hearing_range_m` is tracked). An utterance on a voice topic that nobody listens
+  to yet (a track opened in this cycle, as when a speaker is first heard) waits up to
+  `speech_wait_s` for a subscriber: sent at once, it was lost before the dialogue connected;
 - `/humans/interactions/groups` (hri_msgs/Group): one message per group with at least two
   tracked members, listing only the tracked members.
 Publishers of an id are created when it first appears and unregistered when it is lost.
@@ -62,6 +64,23 @@ class _Track:
         self.posture_pub: rospy.Publisher | None = None
         self.speaking_pub: rospy.Publisher | None = None
         self.speech_pub: rospy.Publisher | None = None
+        self._unsent: list[tuple[float, LiveSpeech]] = []  # (deadline, utterance)
+
+    def say(self, now_s: float, speech: LiveSpeech, wait_s: float) -> None:
+        """Sends ``speech`` on the voice's topic, or keeps it until a listener connects or
+        ``wait_s`` passes (`send_waiting`)."""
+        self._unsent.append((now_s + wait_s, speech))
+        self.send_waiting(now_s)
+
+    def send_waiting(self, now_s: float) -> None:
+        if self.speech_pub is not None and self.speech_pub.get_num_connections() > 0:
+            for _, speech in self._unsent:
+                self.speech_pub.publish(speech)
+            self._unsent = []
+        for _, speech in (u for u in self._unsent if u[0] < now_s):
+            rospy.logdebug(f"PeoplePublisher: nobody listened to {self.person_id}: "
+                           f"unheard: {speech.final!r}")
+        self._unsent = [u for u in self._unsent if u[0] >= now_s]
 
     def update(self, stamp: rospy.Time, o: Observation) -> None:
         ids = (o.body_id, o.face_id, o.voice_id)
@@ -88,6 +107,7 @@ class _Track:
             self.speaking = o.speaking
             self.speaking_pub.publish(Bool(data=bool(o.speaking)))
         self.confidence_pub.publish(Float32(data=float(o.confidence)))
+        self.send_waiting(stamp.to_sec())
 
     def _close_parts(self) -> None:
         for p in self._body_pubs + self._voice_pubs:
@@ -161,8 +181,9 @@ class PeoplePublisher:
                 rospy.logdebug(f"PeoplePublisher: {u.person_id} is not tracked; "
                                f"unheard: {u.text!r}")
                 continue
-            track.speech_pub.publish(LiveSpeech(header=header, final=u.text, confidence=1.0,
-                                                language=self.params.speech_language))
+            track.say(stamp.to_sec(), LiveSpeech(header=header, final=u.text, confidence=1.0,
+                                                 language=self.params.speech_language),
+                      self.params.speech_wait_s)
 
     def _send_tf(self, stamp: rospy.Time, obs: Sequence[Observation]) -> None:
         p = self.params

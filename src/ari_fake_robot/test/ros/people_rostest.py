@@ -211,6 +211,12 @@ class TestPeople(unittest.TestCase):
         wait_for(lambda: ("p_static", "Hello robot!") in self.said, T, "speech callback")
         self.assertNotIn("p_hidden", self.appeared)
 
+    def test_08b_a_speaker_out_of_view_is_heard(self):
+        # p_caller, behind the camera, is tracked only while speaking: each utterance opens a
+        # new voice topic, and is sent once the listener has connected to it
+        wait_for(lambda: ("p_caller", "Excuse me!") in self.said, 2 * T, "p_caller heard")
+        self.assertIn("p_caller", self.appeared)
+
     def test_09_listener_failed_lookup_marks_stale_never_invents(self):
         other = PeopleListener(self.tf, reference_frame="no_such_frame")
         try:

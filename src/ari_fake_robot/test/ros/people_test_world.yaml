@@ -14,6 +14,8 @@ people:
     posture: sitting
   - id: p_hidden                 # behind the camera: never tracked
     pose: [-3.0, 0.0, 0.0]
+  - id: p_caller                 # behind the camera, 2.7 m away: tracked only while heard speaking
+    pose: [-2.5, 1.0, 0.0]
   - id: p_walker                 # walks out of range (5 m) and back, again and again
     pose: [2.0, 1.5, 0.0]
     motion: {type: waypoints, waypoints: [[8.0, 1.5], [2.0, 1.5]], speed_mps: 1.5, loop: true}
@@ -38,3 +40,9 @@ events:
   - {t: 30.0, type: say, person: p_static, text: "Hello robot!"}
   - {t: 40.0, type: say, person: p_static, text: "Hello robot!"}
   - {t: 50.0, type: say, person: p_static, text: "Hello robot!"}
+  - {t: 6.0, type: say, person: p_caller, text: "Excuse me!"}
+  - {t: 16.0, type: say, person: p_caller, text: "Excuse me!"}
+  - {t: 26.0, type: say, person: p_caller, text: "Excuse me!"}
+  - {t: 36.0, type: say, person: p_caller, text: "Excuse me!"}
+  - {t: 46.0, type: say, person: p_caller, text: "Excuse me!"}
+  - {t: 56.0, type: say, person: p_caller, text: "Excuse me!"}

@@ -75,13 +75,14 @@ transitions:
     action: {kind: say, text: "Here is the ${words(place)}.", to: "${person}"}
     outcomes: {succeeded: done, failed: done}
     explain: "arrived at the ${place} with ${person}"
-  - name: look_back                  # at the place without them in view: turn round once
+  - name: look_back                  # at the place without them in view: turn round once, on
+                                     # the side where they were last seen
     inputs: [arrived, lagging]
     guard: "not looked_back"
     outputs: [lagging]
     set: {looked_back: "${True}"}
-    action: {kind: navigate, target_type: pose, pose: [0.0, 0.0, 3.1416], frame_id: base_footprint,
-             mode: go_to, timeout: 20.0}
+    action: {kind: navigate, target_type: pose, pose: "${[0.0, 0.0, turn_round_yaw(person)]}",
+             frame_id: base_footprint, mode: go_to, timeout: 20.0}
     outcomes: {succeeded: arrived, failed: arrived}
     explain: "at the ${place} without ${person} in view: turning round to find them"
   - name: arrive_alone

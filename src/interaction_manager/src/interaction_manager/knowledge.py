@@ -32,12 +32,17 @@ RESERVED_KEYS: dict[str, Any] = {
 }
 
 
+HALF_TURN_RAD = 3.1416  # `turn_round_yaw` where it is not known on which side someone was
+SIDE_TURN_RAD = 3.0  # ... and where it is: less than half a turn, so it goes that way
+
+
 class KnowledgeBase:
     """A dict of facts with the guard functions bound to it."""
 
     def __init__(self, initial: Mapping[str, Any] | None = None) -> None:
         self._facts: dict[str, Any] = copy.deepcopy(RESERVED_KEYS)
         self._facts.update(copy.deepcopy(dict(initial or {})))
+        self._gone_at: dict[str, list[float]] = {}  # pid -> [x, y] where last seen, once gone
 
     def __getitem__(self, key: str) -> Any:
         return self._facts[key]
@@ -46,7 +51,14 @@ class KnowledgeBase:
         return self._facts.get(key, default)
 
     def update(self, facts: Mapping[str, Any]) -> None:
-        """Merge ``facts`` (top-level keys replaced)."""
+        """Merge ``facts`` (top-level keys replaced). People who drop out of ``people`` leave
+        their last position behind, for `position`."""
+        if "people" in facts:
+            for pid in set(self._facts["people"]) - set(facts["people"]):
+                if xy := self._position(pid):
+                    self._gone_at[pid] = xy
+            for pid in facts["people"]:
+                self._gone_at.pop(pid, None)
         self._facts.update(facts)
 
     def snapshot(self) -> dict[str, Any]:
@@ -62,10 +74,13 @@ class KnowledgeBase:
         return self._facts["people"].get(str(pid), {}) if pid else {}
 
     def _position(self, pid: Any) -> list[float]:
-        """[x, y] in map where the person was last seen, [] if unknown."""
+        """[x, y] in map where the person was last seen (also once gone from ``people``), []
+        if unknown."""
         p = self.person(pid)
         xy = [p.get("x"), p.get("y")]
-        return [float(v) for v in xy] if all(isinstance(v, (int, float)) for v in xy) else []
+        if all(isinstance(v, (int, float)) for v in xy):
+            return [float(v) for v in xy]
+        return list(self._gone_at.get(str(pid), []))
 
     def _distance(self, pid: Any) -> float:
         """The person's distance from the robot (m); inf when not tracked."""
@@ -77,6 +92,18 @@ class KnowledgeBase:
         d = self._distance(pid)
         return f"{d:.1f} m away" if math.isfinite(d) else "out of sight"
 
+    def _turn_round_yaw(self, pid: Any) -> float:
+        """The turn (rad, in the robot's frame) that looks round for a person: nearly half a
+        turn on the side where they were last seen (left +, right -), a half turn where that is
+        unknown. An exact half turn went either way: in the demo the robot turned away from p4,
+        who stood beside it on the other side."""
+        xy, robot = self._position(pid), self._facts.get("robot", {})
+        pose = [robot.get(k) for k in ("x", "y", "theta")]
+        if not xy or not all(isinstance(v, (int, float)) for v in pose):
+            return HALF_TURN_RAD
+        bearing = math.atan2(xy[1] - pose[1], xy[0] - pose[0]) - pose[2]
+        return math.copysign(SIDE_TURN_RAD, math.sin(bearing) or 1.0)
+
     def functions(self) -> dict[str, Callable[..., Any]]:
         """The guard functions, bound to this knowledge base."""
         return {
@@ -84,6 +111,7 @@ class KnowledgeBase:
             "distance": self._distance,
             "whereabouts": self._whereabouts,
             "position": self._position,
+            "turn_round_yaw": self._turn_round_yaw,
             "wants_to_interact": lambda pid: bool(self.person(pid).get("wants_to_interact")),
             "engagement": lambda pid: str(self.person(pid).get("engagement", "unknown")),
             "engaged": lambda pid: self.person(pid).get("engagement") == "engaged",

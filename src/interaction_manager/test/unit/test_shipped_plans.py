@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 from interaction_manager.executor import Event
 from interaction_manager.manager import PlanManager
@@ -508,6 +510,23 @@ def test_guide_turns_round_at_the_place_to_find_the_person(library):
     w.step()
     assert w.stub.started[-1].params["text"] == "Here is the reception desk."
     assert w.state("guide") == "succeeded"
+
+
+@pytest.mark.parametrize("seen_x, turn", [(0.5, -3.0), (-0.5, 3.0)])  # right, left
+def test_guide_turns_round_on_the_side_where_the_person_was_last_seen(library, seen_x, turn):
+    # an exact half turn went either way: in the demo, away from p4 standing beside the robot
+    w = World(library, auto={"say": "succeeded", "look_at": "target_lost"})
+    w.m.update_facts({"robot": {"x": 0.0, "y": 0.0, "theta": math.pi / 2}})  # facing +y
+    w.people(p7=person(1.0))
+    w.m.start("guide", {"person": "p7", "place": "reception_desk"}, now=0.0)
+    w.step()
+    w.people(p7={**person(1.0), "x": seen_x, "y": -1.0})  # behind, on one side
+    w.step()
+    w.people()  # then out of view: gone from the people
+    w.step()
+    w.stub.finish("navigate")
+    w.step()
+    assert w.stub.started[-1].params["pose"] == [0.0, 0.0, turn]
 
 
 def test_guide_fails_when_the_person_is_not_there_after_turning_round(library):

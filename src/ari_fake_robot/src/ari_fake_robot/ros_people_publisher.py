@@ -73,6 +73,8 @@ class _Track:
         self.send_waiting(now_s)
 
     def send_waiting(self, now_s: float) -> None:
+        if not self._unsent:  # the common case, every cycle for every track
+            return
         if self.speech_pub is not None and self.speech_pub.get_num_connections() > 0:
             for _, speech in self._unsent:
                 self.speech_pub.publish(speech)
